@@ -1,0 +1,24 @@
+// cfgen: argument parsing, exit codes, nothing else. Exit codes: 0 ok, 1 input diagnostics, 2 internal error.
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cfgen: counterfactual, executability-labelled instruction-action data for driving VLA models"};
+  app.set_version_flag("--version", std::string("cfgen ") + CF_VERSION);
+  app.require_subcommand(1);
+  int exit_code = 0;
+  cf::cli::add_validate_command(app, exit_code);
+  cf::cli::add_info_command(app, exit_code);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 1;
+  } catch (const std::exception& e) {
+    std::cerr << "cfgen: internal error: " << e.what() << "\n";
+    return 2;
+  }
+  return exit_code;
+}

@@ -1,0 +1,41 @@
+#pragma once
+// Oriented rectangles (vehicle footprints, agent boxes).
+
+#include <array>
+
+#include "cf/base/pose.hpp"
+
+namespace cf::geometry {
+
+/// An oriented rectangle: centre, heading (rad, CCW from +x) and half extents along / across the heading.
+struct OrientedBox {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+  double half_length_m = 0.0;
+  double half_width_m = 0.0;
+
+  /// Unit vector along the heading.
+  Eigen::Vector2d axis_x() const;
+  /// Unit vector to the left of the heading.
+  Eigen::Vector2d axis_y() const;
+  /// Corners, counter-clockwise, starting front-left: FL, RL, RR, FR.
+  std::array<Eigen::Vector2d, 4> corners() const;
+  double area() const { return 4.0 * half_length_m * half_width_m; }
+};
+
+/// The box of a footprint (length, width) whose reference point is at `ref_pose`, the centre lying
+/// `ref_to_center_m` ahead of the reference point along the heading.
+OrientedBox footprint_box(const Pose2& ref_pose, double length_m, double width_m, double ref_to_center_m);
+
+/// True when the two closed boxes share at least one point (separating-axis test).
+bool overlaps(const OrientedBox& a, const OrientedBox& b);
+
+/// Euclidean distance between two boxes; exactly 0 when they overlap. Symmetric, invariant under a common
+/// rigid motion.
+double distance(const OrientedBox& a, const OrientedBox& b);
+
+/// Signed distance: the distance when disjoint, minus the penetration depth (minimum translation distance)
+/// when they overlap.
+double signed_distance(const OrientedBox& a, const OrientedBox& b);
+
+}  // namespace cf::geometry

@@ -1,0 +1,38 @@
+#pragma once
+// Frenet frame along a polyline (lane centreline, route).
+
+#include <vector>
+
+#include "cf/base/pose.hpp"
+
+namespace cf::geometry {
+
+struct FrenetPoint {
+  double s_m = 0.0;  ///< arc length of the projection from the polyline start (may be < 0 or > length when
+                     ///< the point projects beyond an end: the end segments are extended)
+  double d_m = 0.0;  ///< signed lateral offset, positive to the LEFT of the travel direction
+};
+
+/// A polyline with cumulative arc length. Precondition: >= 2 vertices, consecutive vertices distinct
+/// (throws GeometryError otherwise).
+class FrenetFrame {
+ public:
+  explicit FrenetFrame(Polyline2 line);
+  double length_m() const { return s_.back(); }
+  const Polyline2& polyline() const { return line_; }
+  /// Nearest projection (global over all segments).
+  FrenetPoint project(const Eigen::Vector2d& q) const;
+  /// Point at arc length s with lateral offset d (extrapolates linearly beyond the ends).
+  Eigen::Vector2d point_at(double s_m, double d_m = 0.0) const;
+  /// Heading (rad) of the polyline at arc length s.
+  double heading_at(double s_m) const;
+  /// Signed curvature (1/m) estimated at arc length s from neighbouring segments' headings.
+  double curvature_at(double s_m) const;
+
+ private:
+  std::size_t segment_at(double s_m) const;
+  Polyline2 line_;
+  std::vector<double> s_;
+};
+
+}  // namespace cf::geometry

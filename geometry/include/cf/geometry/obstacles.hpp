@@ -1,0 +1,60 @@
+#pragma once
+// Moving obstacles vs a rolled-out ego: overlap, clearance and swept (tunnelling-free) contact.
+// The obstacle field is built once per scene (broad phase) and reused by every candidate.
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "cf/geometry/box.hpp"
+#include "cf/geometry/rollout.hpp"
+
+namespace cf::geometry {
+
+/// One obstacle's box track on the same dense time grid as the ego rollout (states[k] at t = k*substep).
+struct BoxTrack {
+  std::vector<OrientedBox> boxes;
+  std::vector<Eigen::Vector2d> velocity_mps;  ///< world-frame velocity at each state (for TTC)
+};
+
+struct ClearanceResult {
+  double min_distance_m = std::numeric_limits<double>::infinity();  ///< over all tracks and times
+  int track = -1;                       ///< index of the closest track, -1 when none
+  std::int64_t t_us = 0;                ///< time of the minimum
+  /// First time any (filtered) track overlaps the ego, from the swept test between dense states (refined
+  /// to tolerance::kRefine_us), or nullopt.
+  std::optional<std::int64_t> first_contact_us;
+  int contact_track = -1;
+};
+
+/// Broad-phase structure over all obstacle tracks of a scene.
+class ObstacleField {
+ public:
+  ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_us);
+  ~ObstacleField();
+  ObstacleField(ObstacleField&&) noexcept;
+  ObstacleField& operator=(ObstacleField&&) noexcept;
+
+  std::size_t size() const;
+  const BoxTrack& track(std::size_t i) const;
+
+  /// Minimum distance between the ego rollout and the tracks (only those with mask[i] != 0 when a mask is
+  /// given), plus the first swept contact. Exact minimum over the dense states; contact detection between
+  /// dense states is tunnelling-free (swept hulls, refined by bisection where they hit).
+  ClearanceResult clearance(const Rollout& ego, const std::vector<char>* mask = nullptr) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Time to collision under constant velocity: both boxes are translated along their velocities in steps of
+/// `step_s` up to `horizon_s`; returns the first time (s, a multiple of step_s, 0 if they overlap now) at
+/// which they overlap, or nullopt. Infinite (nullopt) for objects moving apart.
+std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vector2d& ego_velocity_mps,
+                                        const OrientedBox& other, const Eigen::Vector2d& other_velocity_mps,
+                                        double horizon_s, double step_s);
+
+}  // namespace cf::geometry

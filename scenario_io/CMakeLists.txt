@@ -1,0 +1,14 @@
+# cf_io: readers and writers (native JSON scenes/trajectories, OpenDRIVE, Bench2Drive, ...). Depends only on
+# cf_scene; parsers stay PRIVATE. Each reader keeps its own source list below.
+set(CF_IO_NATIVE_SOURCES
+)
+set(CF_IO_OPENDRIVE_SOURCES
+)
+add_library(cf_io ${CF_IO_NATIVE_SOURCES} ${CF_IO_OPENDRIVE_SOURCES})
+add_library(cf::io ALIAS cf_io)
+target_include_directories(cf_io PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(cf_io PUBLIC cf::scene PRIVATE nlohmann_json::nlohmann_json pugixml::pugixml ZLIB::ZLIB)
+cf_set_warnings(cf_io)

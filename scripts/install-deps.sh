@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package cfgen needs to build, test and run. Idempotent; run as root.
+set -euo pipefail
+export DEBIAN_FRONTEND=noninteractive
+APT_OPTS=(-o DPkg::Lock::Timeout=600 -y --no-install-recommends)
+PKGS=(
+  build-essential cmake git ca-certificates python3
+  libeigen3-dev libcgal-dev libgmp-dev libmpfr-dev libboost-dev
+  libfcl-dev libccd-dev
+  nlohmann-json3-dev libcli11-dev libpugixml-dev zlib1g-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "install-deps: installing ${missing[*]}"
+  apt-get -o DPkg::Lock::Timeout=600 update
+  apt-get install "${APT_OPTS[@]}" "${missing[@]}"
+else
+  echo "install-deps: all ${#PKGS[@]} packages present"
+fi

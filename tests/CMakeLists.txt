@@ -1,0 +1,15 @@
+# One test executable per module (tests/<module>/), registered with gtest_discover_tests.
+set(CF_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+set(CF_REPO_DIR "${PROJECT_SOURCE_DIR}")
+add_library(cf_test_support INTERFACE)
+target_include_directories(cf_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(cf_test_support INTERFACE
+  CF_TEST_DATA_DIR="${CF_TEST_DATA_DIR}" CF_REPO_DIR="${CF_REPO_DIR}"
+  CF_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
+target_link_libraries(cf_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+foreach(dir scene geometry io rules core cli)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()

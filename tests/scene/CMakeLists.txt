@@ -1,0 +1,3 @@
+add_executable(test_scene test_scene.cpp)
+target_link_libraries(test_scene PRIVATE cf::scene cf_test_support)
+gtest_discover_tests(test_scene)
