@@ -20,13 +20,14 @@ find_package(fcl 0.7 REQUIRED CONFIG)
 find_package(ccd REQUIRED CONFIG)
 find_package(pugixml 1.11 REQUIRED CONFIG)
 find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
 
 include(cmake/warnings.cmake)
 
 set(CF_VERSION "${PROJECT_VERSION}")
 
 # Modules in dependency order (see ../shared/STYLE.md section 2).
-foreach(dir libcf/base libcf/scene geometry rules scenario_io libcf/core cli)
+foreach(dir libcf/base libcf/scene geometry rules scenario_io libcf/core libcf/synth libcf/export libcf/render cli)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

@@ -9,6 +9,8 @@ PKGS=(
   libfcl-dev libccd-dev
   nlohmann-json3-dev libcli11-dev libpugixml-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopencv-dev
+  sumo sumo-tools
 )
 missing=()
 for p in "${PKGS[@]}"; do

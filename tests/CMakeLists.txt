@@ -8,7 +8,7 @@ target_compile_definitions(cf_test_support INTERFACE
   CF_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 target_link_libraries(cf_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
-foreach(dir scene geometry io rules core cli)
+foreach(dir base scene geometry io rules core cli render)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

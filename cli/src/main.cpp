@@ -11,6 +11,17 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   cf::cli::add_validate_command(app, exit_code);
   cf::cli::add_info_command(app, exit_code);
+  cf::cli::add_audit_command(app, exit_code);
+  cf::cli::add_eval_command(app, exit_code);
+  cf::cli::add_render_command(app, exit_code);
+  cf::cli::add_generate_command(app, exit_code);
+  cf::cli::add_library_command(app, exit_code);
+  cf::cli::add_normalize_command(app, exit_code);
+  cf::cli::add_check_command(app, exit_code);
+  cf::cli::add_map_command(app, exit_code);
+  cf::cli::add_convert_command(app, exit_code);
+  cf::cli::add_export_command(app, exit_code);
+  cf::cli::add_shards_command(app, exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,113 @@
+// Everything that needs CGAL: simplicity checks (Epick predicates) and the Boolean union of drivable
+// polygons (Epeck, because the constructed intersection vertices feed further predicates).
+#include <CGAL/Boolean_set_operations_2.h>
+#include <CGAL/Polygon_set_2.h>
+#include <CGAL/intersections.h>
+
+#include <algorithm>
+#include <string>
+#include <tuple>
+
+#include "cf/geometry/error.hpp"
+#include "cf/geometry/tolerance.hpp"
+#include "cf/geometry/polygon.hpp"
+#include "cgal_convert.hpp"
+#include "cgal_polygon.hpp"
+#include "internal.hpp"
+
+namespace cf::geometry {
+
+std::optional<std::string> simplicity_problem(const Polygon2& p) {
+  const auto& v = p.vertices;
+  const std::size_t n = v.size();
+  if (n < 3) return "fewer than 3 vertices (" + std::to_string(n) + ")";
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& a = v[i];
+    const auto& b = v[(i + 1) % n];
+    if (!std::isfinite(a.x()) || !std::isfinite(a.y())) return "non-finite vertex " + std::to_string(i);
+    if ((a - b).norm() <= tolerance::kCoincident_m)
+      return "repeated vertex " + std::to_string((i + 1) % n) + " at " + detail::fmt_point(b);
+  }
+  const auto poly = detail::to_cgal<detail::Epick>(p);
+  if (poly.is_simple()) return std::nullopt;
+  // Locate the first offending pair of edges for the message (O(n^2), only on failure).
+  using Seg = detail::Epick::Segment_2;
+  using Pt = detail::Epick::Point_2;
+  auto seg = [&](std::size_t i) {
+    return Seg(Pt(v[i].x(), v[i].y()), Pt(v[(i + 1) % n].x(), v[(i + 1) % n].y()));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const bool adjacent = (j == i + 1) || (i == 0 && j == n - 1);
+      const Seg si = seg(i), sj = seg(j);
+      const auto inter = CGAL::intersection(si, sj);
+      if (!inter) continue;
+      Eigen::Vector2d at;
+      if (const Pt* q = boost::get<Pt>(&*inter)) {
+        if (adjacent) continue;  // adjacent edges share their common vertex
+        at = {CGAL::to_double(q->x()), CGAL::to_double(q->y())};
+      } else if (const Seg* s = boost::get<Seg>(&*inter)) {
+        // Collinear overlap (also for adjacent edges that fold back).
+        const Pt q = adjacent ? (s->source() == si.target() || s->source() == si.source() ? s->target() : s->source())
+                              : s->source();
+        at = {CGAL::to_double(q.x()), CGAL::to_double(q.y())};
+      } else {
+        continue;
+      }
+      return "self-intersecting at " + detail::fmt_point(at) + " (edges " + std::to_string(i) + " and " +
+             std::to_string(j) + ")";
+    }
+  }
+  return "self-intersecting";
+}
+
+bool is_simple(const Polygon2& p) { return !simplicity_problem(p).has_value(); }
+
+namespace detail {
+
+namespace {
+
+bool ring_less(const Polygon2& a, const Polygon2& b) {
+  // Deterministic order: by the lexicographically smallest vertex, then size.
+  auto key = [](const Polygon2& r) {
+    Eigen::Vector2d m = r.vertices.empty() ? Eigen::Vector2d::Zero() : r.vertices.front();
+    for (const auto& v : r.vertices)
+      if (v.x() < m.x() || (v.x() == m.x() && v.y() < m.y())) m = v;
+    return std::make_tuple(m.x(), m.y(), r.vertices.size());
+  };
+  return key(a) < key(b);
+}
+
+}  // namespace
+
+std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons) {
+  CGAL::Polygon_set_2<Epeck> all;
+  for (std::size_t i = 0; i < polygons.size(); ++i) {
+    const auto& pw = polygons[i];
+    if (auto why = simplicity_problem(pw.outer))
+      throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " outer ring: " + *why);
+    CGAL::Polygon_set_2<Epeck> piece(to_cgal<Epeck>(oriented(pw.outer, true)));
+    for (std::size_t h = 0; h < pw.holes.size(); ++h) {
+      if (auto why = simplicity_problem(pw.holes[h]))
+        throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " hole " + std::to_string(h) + ": " + *why);
+      piece.difference(to_cgal<Epeck>(oriented(pw.holes[h], true)));
+    }
+    all.join(piece);
+  }
+  std::vector<CGAL::Polygon_with_holes_2<Epeck>> out;
+  all.polygons_with_holes(std::back_inserter(out));
+  std::vector<PolygonWithHoles2> r;
+  r.reserve(out.size());
+  for (const auto& pw : out) {
+    PolygonWithHoles2 q = from_cgal(pw);
+    q.outer = oriented(q.outer, true);
+    for (auto& h : q.holes) h = oriented(h, false);
+    std::sort(q.holes.begin(), q.holes.end(), ring_less);
+    r.push_back(std::move(q));
+  }
+  std::sort(r.begin(), r.end(), [](const PolygonWithHoles2& a, const PolygonWithHoles2& b) { return ring_less(a.outer, b.outer); });
+  return r;
+}
+
+}  // namespace detail
+}  // namespace cf::geometry

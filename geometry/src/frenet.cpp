@@ -1,0 +1,95 @@
+// Frenet frame along a polyline: global nearest projection, end segments extended.
+#include "cf/geometry/frenet.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "cf/geometry/error.hpp"
+#include "cf/geometry/tolerance.hpp"
+#include "internal.hpp"
+
+namespace cf::geometry {
+
+FrenetFrame::FrenetFrame(Polyline2 line) : line_(std::move(line)) {
+  if (line_.size() < 2)
+    throw GeometryError("FrenetFrame: need >= 2 vertices, got " + std::to_string(line_.size()));
+  s_.reserve(line_.size());
+  s_.push_back(0.0);
+  for (std::size_t i = 1; i < line_.size(); ++i) {
+    if (!line_[i].allFinite()) throw GeometryError("FrenetFrame: non-finite vertex " + std::to_string(i));
+    const double len = (line_[i] - line_[i - 1]).norm();
+    if (len <= tolerance::kCoincident_m)
+      throw GeometryError("FrenetFrame: vertices " + std::to_string(i - 1) + " and " + std::to_string(i) +
+                          " coincide at " + detail::fmt_point(line_[i]));
+    s_.push_back(s_.back() + len);
+  }
+}
+
+std::size_t FrenetFrame::segment_at(double s_m) const {
+  // Segment i covers [s_[i], s_[i+1]); beyond the ends the end segments are used.
+  const auto it = std::upper_bound(s_.begin(), s_.end(), s_m);
+  const auto i = static_cast<std::ptrdiff_t>(it - s_.begin()) - 1;
+  return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(line_.size()) - 2));
+}
+
+FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
+  const std::size_t n = line_.size() - 1;
+  double best = std::numeric_limits<double>::infinity();
+  std::size_t bi = 0;
+  double bt = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d d = line_[i + 1] - line_[i];
+    double t = (q - line_[i]).dot(d) / d.squaredNorm();
+    // The end segments extend beyond the polyline's ends.
+    const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
+    const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;
+    t = std::clamp(t, lo, hi);
+    const double dist = (line_[i] + t * d - q).norm();
+    if (dist < best) {
+      best = dist;
+      bi = i;
+      bt = t;
+    }
+  }
+  const Eigen::Vector2d d = line_[bi + 1] - line_[bi];
+  const double len = s_[bi + 1] - s_[bi];
+  const double c = detail::cross2(d / len, q - line_[bi]);
+  FrenetPoint fp;
+  fp.s_m = s_[bi] + bt * len;
+  fp.d_m = (c >= 0.0 ? 1.0 : -1.0) * best;
+  return fp;
+}
+
+Eigen::Vector2d FrenetFrame::point_at(double s_m, double d_m) const {
+  const std::size_t i = segment_at(s_m);
+  const Eigen::Vector2d dir = (line_[i + 1] - line_[i]) / (s_[i + 1] - s_[i]);
+  return line_[i] + (s_m - s_[i]) * dir + d_m * Eigen::Vector2d(-dir.y(), dir.x());
+}
+
+double FrenetFrame::heading_at(double s_m) const {
+  const std::size_t i = segment_at(s_m);
+  const Eigen::Vector2d d = line_[i + 1] - line_[i];
+  return std::atan2(d.y(), d.x());
+}
+
+double FrenetFrame::curvature_at(double s_m) const {
+  // Turning angle at each interior vertex over the mean length of its two segments, interpolated linearly
+  // along the segment holding s; the end vertices copy their neighbour (0 for a single segment).
+  const std::size_t nv = line_.size();
+  if (nv < 3) return 0.0;
+  auto heading = [&](std::size_t i) {
+    const Eigen::Vector2d d = line_[i + 1] - line_[i];
+    return std::atan2(d.y(), d.x());
+  };
+  auto vertex_k = [&](std::size_t v) {
+    v = std::clamp<std::size_t>(v, 1, nv - 2);
+    const double turn = wrap_angle(heading(v) - heading(v - 1));
+    return turn / (0.5 * (s_[v + 1] - s_[v - 1]));
+  };
+  const std::size_t i = segment_at(s_m);
+  const double f = std::clamp((s_m - s_[i]) / (s_[i + 1] - s_[i]), 0.0, 1.0);
+  return (1.0 - f) * vertex_k(i) + f * vertex_k(i + 1);
+}
+
+}  // namespace cf::geometry

@@ -1,0 +1,97 @@
+#pragma once
+// cf::core::Generator — Algorithm 1 end to end for one scene: keep the expert (reference) tuple, activate
+// counterfactual classes from the scene cues, build each candidate, roll it out and check it against every
+// rule, and label it executable (candidate target, e* = 1) or not (fallback target, e* = 0).
+//
+// What is checked is exactly what is recorded: each candidate is reduced to its paper targets (8 path
+// points, 8 speeds, plus the 8 headings) in the ego frame, converted back to the world frame and checked
+// as the piecewise-linear trajectory through t0 and those 8 samples. `cfgen audit --scenes` can therefore
+// reproduce every verdict from the tuple alone.
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "cf/core/planner.hpp"
+#include "cf/core/scene_cues.hpp"
+#include "cf/rules/engine.hpp"
+#include "cf/rules/thresholds.hpp"
+#include "cf/scene/scene.hpp"
+
+namespace cf::core {
+
+struct GeneratorOptions {
+  rules::Thresholds thresholds;  ///< paper defaults
+  PlannerOptions planner;
+  CueOptions cues;
+  /// Restrict counterfactual classes to these ids (empty = all 30). The reference tuple is always kept.
+  std::set<std::string> classes;
+  bool include_reference = true;
+  std::string tool_version;      ///< recorded in every tuple
+};
+
+/// One generated tuple: its JSON line (no trailing newline) and what the summary counts.
+struct GeneratedTuple {
+  std::string json;
+  std::string class_id;
+  bool reference = false;
+  bool executable = false;
+  bool fallback_used = false;
+  std::vector<std::string> failed_rules;  ///< rules that failed on the candidate (rule-name order)
+};
+
+/// All tuples of one scene, in a fixed order: reference first, then activated classes in library order.
+struct SceneTuples {
+  std::string scene_id;
+  std::vector<GeneratedTuple> tuples;
+  int activated = 0;          ///< counterfactual classes activated
+  bool fallback_executable = true;  ///< the fallback passed its own checks
+  std::string fallback_failures;    ///< comma-separated failing rules of the fallback (empty when it passed)
+};
+
+/// Thread-safe: `run` may be called concurrently on different scenes.
+class Generator {
+ public:
+  explicit Generator(GeneratorOptions options);
+  SceneTuples run(const scene::Scene& scene) const;
+  const GeneratorOptions& options() const { return options_; }
+  const std::string& thresholds_digest() const { return digest_; }
+
+ private:
+  GeneratorOptions options_;
+  rules::RuleEngine engine_;
+  std::string digest_;
+};
+
+/// Aggregate counts over many scenes (what `cfgen generate` prints and writes with --summary-json).
+struct GenerateSummary {
+  std::int64_t scenes_read = 0;
+  std::int64_t scenes_skipped = 0;
+  std::int64_t tuples = 0;
+  std::int64_t reference_tuples = 0;
+  std::int64_t executable = 0;
+  std::int64_t fallback_failed_scenes = 0;
+  std::map<std::string, std::int64_t> per_class;        ///< tuples per class id
+  std::map<std::string, std::int64_t> per_class_exec;   ///< executable tuples per class id
+  std::map<std::string, std::int64_t> rule_failures;    ///< candidates failing each rule
+  std::map<std::string, std::int64_t> skipped_by_reason;
+
+  void add(const SceneTuples& s);
+  double executable_ratio() const { return tuples ? static_cast<double>(executable) / static_cast<double>(tuples) : 0.0; }
+  std::string to_json() const;
+};
+
+/// Pose of `p` (world) in the frame of `origin` (x forward, y left).
+Pose2 to_ego_frame(const Pose2& origin, const Pose2& p);
+/// Inverse of to_ego_frame.
+Pose2 to_world_frame(const Pose2& origin, const Pose2& p_ego);
+
+/// The trajectory checked for a tuple: t0 = the ego reference pose/speed, then the 8 samples (ego frame)
+/// converted back to the world frame. `yaw` in the ego frame.
+scene::Trajectory checked_trajectory(const Pose2& ego_pose_t0, double ego_speed_t0,
+                                     const std::array<Eigen::Vector2d, 8>& path_ego,
+                                     const std::array<double, 8>& yaw_ego, const std::array<double, 8>& speed);
+
+}  // namespace cf::core

@@ -1,0 +1,337 @@
+// Algorithm 1 orchestration for one scene; see generate.hpp. Output is a pure function of the scene and the
+// options: no clocks, no unordered iteration, numbers printed shortest-round-trip.
+#include "cf/core/generate.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "cf/core/action_labels.hpp"
+#include "cf/core/activation.hpp"
+#include "cf/core/fallback.hpp"
+#include "cf/geometry/frenet.hpp"
+#include "cf/rules/registry.hpp"
+#include "cf/rules/scene_context.hpp"
+#include "cf/rules/serialize.hpp"
+
+namespace cf::core {
+namespace {
+
+using rules::format_number;
+using rules::json_string;
+
+constexpr int kTargets = 8;
+constexpr std::int64_t kTargetStep_us = 500'000;  // paper: 8 targets at 0.5 s
+
+struct Target8 {
+  std::array<Eigen::Vector2d, 8> path;
+  std::array<double, 8> yaw{};
+  std::array<double, 8> speed{};
+};
+
+Target8 sample_targets(const scene::Trajectory& traj, const Pose2& origin) {
+  Target8 t;
+  for (int k = 0; k < kTargets; ++k) {
+    const std::int64_t tt = (k + 1) * kTargetStep_us;
+    const Pose2 p = to_ego_frame(origin, scene::interpolate_pose(traj, tt));
+    t.path[k] = p.position;
+    t.yaw[k] = p.yaw_rad;
+    t.speed[k] = std::max(0.0, scene::interpolate_speed(traj, tt));
+  }
+  return t;
+}
+
+std::string point_json(const Eigen::Vector2d& p) { return "[" + format_number(p.x()) + "," + format_number(p.y()) + "]"; }
+
+std::string path_json(const std::array<Eigen::Vector2d, 8>& path) {
+  std::string s = "[";
+  for (int k = 0; k < kTargets; ++k) s += (k ? "," : "") + point_json(path[k]);
+  return s + "]";
+}
+std::string numbers_json(const std::array<double, 8>& v) {
+  std::string s = "[";
+  for (int k = 0; k < kTargets; ++k) s += (k ? "," : "") + format_number(v[k]);
+  return s + "]";
+}
+
+std::string fmt1(double v) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(1);
+  os << v;
+  return os.str();
+}
+
+/// Short DriveLM-style planning prompt from the cues (deterministic text).
+std::string planning_prompt(const SceneCues& c) {
+  std::string s = "Ego speed " + fmt1(c.ego_speed_mps) + " m/s";
+  if (c.speed_limit_mps) s += ", limit " + fmt1(*c.speed_limit_mps) + " m/s";
+  s += ".";
+  if (!c.turns.empty()) s += " Route: " + c.turns.front().direction + " turn in " + fmt1(std::max(0.0, c.turns.front().distance_m)) + " m.";
+  else s += " Route: straight ahead.";
+  if (c.leader) s += " Leading vehicle " + fmt1(c.leader->gap_m) + " m ahead at " + fmt1(c.leader->speed_mps) + " m/s.";
+  if (!c.obstacles.empty()) s += " Obstacle in lane " + fmt1(c.obstacles.front().gap_m) + " m ahead.";
+  if (c.stop_line) {
+    s += " ";
+    s += c.stop_line->control == scene::StopControl::kSignal
+             ? std::string("Traffic light ") + scene::to_string(c.stop_line->state_now)
+             : std::string(c.stop_line->control == scene::StopControl::kStopSign ? "Stop sign" : "Yield line");
+    s += ", stop line " + fmt1(std::max(0.0, c.stop_line->distance_m)) + " m ahead.";
+  }
+  if (c.has_pedestrian_conflict()) s += " Pedestrian or cyclist crossing ahead.";
+  auto lane_text = [](const AdjacentLane& a, const char* side) -> std::string {
+    if (!a.exists) return std::string(" No ") + side + " lane.";
+    return std::string(" ") + (side[0] == 'l' ? "Left" : "Right") + " lane " +
+           (a.same_direction ? "same direction" : "oncoming") + (a.corridor_free ? ", free." : ", occupied.");
+  };
+  s += lane_text(c.left, "left");
+  s += lane_text(c.right, "right");
+  s += " What should the ego vehicle do next?";
+  return s;
+}
+
+std::string ego_history_json(const scene::Scene& sc, const Pose2& origin) {
+  std::string s = "[";
+  bool first = true;
+  for (const auto& h : sc.ego.history) {
+    const Pose2 p = to_ego_frame(origin, h.pose);
+    s += first ? "" : ",";
+    first = false;
+    s += "{\"t_us\":" + std::to_string(h.t_us) + ",\"pose\":[" + format_number(p.position.x()) + "," +
+         format_number(p.position.y()) + "," + format_number(p.yaw_rad) + "],\"speed_mps\":" +
+         format_number(h.speed_mps) + ",\"accel_mps2\":" + format_number(h.accel_mps2) +
+         ",\"yaw_rate_radps\":" + format_number(h.yaw_rate_radps) + "}";
+  }
+  return s + "]";
+}
+
+/// Route ahead in the ego frame: every 4 m from the ego's projection, up to 60 m (16 points).
+std::string route_prior_json(const scene::Scene& sc, const Pose2& origin) {
+  Polyline2 line;
+  for (const auto& p : sc.route.polyline)
+    if (line.empty() || (p - line.back()).norm() > 1e-9) line.push_back(p);
+  if (line.size() < 2) return "[]";
+  const geometry::FrenetFrame f(line);
+  const double s0 = std::clamp(f.project(origin.position).s_m, 0.0, f.length_m());
+  std::string s = "[";
+  for (int k = 0; k < 16; ++k) {
+    const double sk = s0 + 4.0 * k;
+    if (sk > f.length_m() + 1e-9) break;
+    const Pose2 p = to_ego_frame(origin, Pose2{f.point_at(sk), 0.0});
+    s += (k ? "," : "") + point_json(p.position);
+  }
+  return s + "]";
+}
+
+std::string kinematics_json(const KinematicsReport& k, const Candidate& c) {
+  return "{\"min_speed_mps\":" + format_number(k.min_speed_mps) + ",\"max_speed_mps\":" + format_number(k.max_speed_mps) +
+         ",\"max_accel_mps2\":" + format_number(k.max_accel_mps2) + ",\"max_decel_mps2\":" +
+         format_number(k.max_decel_mps2) + ",\"max_abs_jerk_mps3\":" + format_number(k.max_abs_jerk_mps3) +
+         ",\"max_abs_curvature_inv_m\":" + format_number(k.max_abs_curvature_inv_m) + ",\"bounds\":{\"max_accel_mps2\":" +
+         format_number(c.limits.max_accel_mps2) + ",\"max_decel_mps2\":" + format_number(c.limits.max_decel_mps2) +
+         ",\"max_jerk_mps3\":" + format_number(c.limits.max_jerk_mps3) + ",\"max_curvature_inv_m\":" +
+         format_number(c.curvature_max_inv_m) + "}}";
+}
+
+std::vector<std::string> failed_rules(const std::vector<rules::RuleResult>& rs) {
+  std::vector<std::string> out;
+  for (const auto& r : rs)
+    if (r.verdict == rules::Verdict::kFail || r.internal_error) out.push_back(r.rule);
+  return out;
+}
+
+struct Checked {
+  Target8 target;
+  rules::CheckReport report;
+};
+
+}  // namespace
+
+Pose2 to_ego_frame(const Pose2& origin, const Pose2& p) {
+  const double c = std::cos(origin.yaw_rad), s = std::sin(origin.yaw_rad);
+  const Eigen::Vector2d d = p.position - origin.position;
+  return Pose2{Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y()), wrap_angle(p.yaw_rad - origin.yaw_rad)};
+}
+
+Pose2 to_world_frame(const Pose2& origin, const Pose2& q) {
+  const double c = std::cos(origin.yaw_rad), s = std::sin(origin.yaw_rad);
+  const Eigen::Vector2d d(c * q.position.x() - s * q.position.y(), s * q.position.x() + c * q.position.y());
+  return Pose2{origin.position + d, wrap_angle(q.yaw_rad + origin.yaw_rad)};
+}
+
+scene::Trajectory checked_trajectory(const Pose2& ego_pose_t0, double ego_speed_t0,
+                                     const std::array<Eigen::Vector2d, 8>& path_ego,
+                                     const std::array<double, 8>& yaw_ego, const std::array<double, 8>& speed) {
+  scene::Trajectory t;
+  t.push_back(0, ego_pose_t0, std::max(0.0, ego_speed_t0));
+  for (int k = 0; k < kTargets; ++k)
+    t.push_back((k + 1) * kTargetStep_us, to_world_frame(ego_pose_t0, Pose2{path_ego[k], yaw_ego[k]}), speed[k]);
+  return t;
+}
+
+Generator::Generator(GeneratorOptions options)
+    : options_(std::move(options)),
+      engine_(rules::builtin_rules(options_.thresholds), options_.thresholds),
+      digest_(rules::thresholds_digest(options_.thresholds)) {}
+
+SceneTuples Generator::run(const scene::Scene& sc) const {
+  if (sc.ego.history.empty()) throw std::invalid_argument("scene " + sc.id + ": ego has no history");
+  SceneTuples out;
+  out.scene_id = sc.id;
+  const auto& cur = sc.ego.current();
+  const Pose2 origin = cur.pose;
+  const SceneCues cues = compute_scene_cues(sc, options_.cues);
+  const rules::SceneContext geo = rules::SceneContext::build(sc, options_.thresholds);
+
+  auto check = [&](const scene::Trajectory& traj, const rules::CandidateIntent& intent) {
+    Checked c;
+    c.target = sample_targets(traj, origin);
+    const scene::Trajectory checked = checked_trajectory(origin, cur.speed_mps, c.target.path, c.target.yaw, c.target.speed);
+    c.report = engine_.check(geo, sc, checked, intent);
+    return c;
+  };
+
+  // Common context of every tuple of this scene.
+  std::string sensors = "[";
+  for (std::size_t i = 0; i < sc.sensors.size(); ++i)
+    sensors += (i ? "," : "") + std::string("{\"channel\":") + json_string(sc.sensors[i].channel) +
+               ",\"t_us\":" + std::to_string(sc.sensors[i].t_us) + ",\"path\":" + json_string(sc.sensors[i].path) + "}";
+  sensors += "]";
+  const std::string common = ",\"scene_id\":" + json_string(sc.id) + ",\"source\":" + json_string(sc.source) +
+                             ",\"t0_us\":" + std::to_string(sc.t0_us) + ",\"sensors\":" + sensors +
+                             ",\"ego_history\":" + ego_history_json(sc, origin) +
+                             ",\"route_prior\":" + route_prior_json(sc, origin) +
+                             ",\"prompt\":" + json_string(planning_prompt(cues));
+  const std::string tail = ",\"thresholds_digest\":" + json_string(digest_) + ",\"tool_version\":" +
+                           json_string(options_.tool_version) + "}";
+
+  // The conservative fallback, shared by every rejected tuple of the scene, checked once.
+  const Fallback fallback = build_fallback(cues, options_.planner);
+  const Candidate& fb = fallback.candidate;
+  const Checked fb_checked = check(fb.trajectory, fb.intent);
+  out.fallback_executable = fb_checked.report.executable;
+  {
+    const auto f = failed_rules(fb_checked.report.results);
+    for (std::size_t i = 0; i < f.size(); ++i) out.fallback_failures += (i ? "," : "") + f[i];
+  }
+  const std::string fallback_block = "{\"executable\":" + std::string(fb_checked.report.executable ? "true" : "false") +
+                                     ",\"note\":" + json_string(fb.note + "; stops for " + fallback.stop_reason) +
+                                     ",\"rules\":" + rules::results_json(fb_checked.report.results) + "}";
+
+  int index = 0;
+  auto emit = [&](const InstructionClass& cls, const Candidate& cand, const Checked& c, bool reference,
+                  const std::string& activation) {
+    GeneratedTuple t;
+    t.class_id = std::string(cls.id);
+    t.reference = reference;
+    t.executable = reference || c.report.executable;
+    t.fallback_used = !t.executable;
+    t.failed_rules = failed_rules(c.report.results);
+    const Target8& tgt = t.fallback_used ? fb_checked.target : c.target;
+    std::string j;
+    j.reserve(8192);
+    j += "{\"format\":\"cfgen.tuple\",\"version\":1,\"tuple_id\":" +
+         json_string(sc.id + "#" + std::to_string(index) + ":" + t.class_id);
+    j += common;
+    j += ",\"instruction\":{\"text\":" + json_string(std::string(cls.text)) + ",\"class_id\":" + json_string(t.class_id) +
+         ",\"class_no\":" + std::to_string(cls.number) + ",\"group\":" + json_string(std::string(to_string(cls.group))) +
+         ",\"maneuver\":" + json_string(std::string(to_string(cand.maneuver))) +
+         ",\"modulation\":" + json_string(std::string(to_string(cls.modulation)));
+    if (cand.side) j += ",\"side\":" + json_string(std::string(to_string(*cand.side)));
+    j += "}";
+    j += ",\"origin\":" + std::string(reference ? "\"reference\"" : "\"counterfactual\"");
+    j += ",\"path\":" + path_json(tgt.path) + ",\"speed\":" + numbers_json(tgt.speed) + ",\"yaw\":" + numbers_json(tgt.yaw);
+    j += ",\"executable\":" + std::string(t.executable ? "true" : "false");
+    j += ",\"fallback_used\":" + std::string(t.fallback_used ? "true" : "false");
+    j += ",\"activation\":" + json_string(activation);
+    j += ",\"candidate\":{\"path\":" + path_json(c.target.path) + ",\"speed\":" + numbers_json(c.target.speed) +
+         ",\"yaw\":" + numbers_json(c.target.yaw) + ",\"note\":" + json_string(cand.note);
+    if (cand.intent.target_lane_id) j += ",\"target_lane_id\":" + json_string(*cand.intent.target_lane_id);
+    j += ",\"kinematics\":" + kinematics_json(measure_kinematics(cand.trajectory), cand) + "}";
+    j += ",\"rules\":" + rules::results_json(c.report.results);
+    j += ",\"fallback\":" + (t.fallback_used ? fallback_block : std::string("null"));
+    if (reference) j += ",\"reference_rules_executable\":" + std::string(c.report.executable ? "true" : "false");
+    j += tail;
+    t.json = std::move(j);
+    out.tuples.push_back(std::move(t));
+    ++index;
+  };
+
+  // Algorithm 1, line 1: the expert tuple, e* = 1.
+  if (options_.include_reference) {
+    if (auto ref = reference_trajectory(sc, options_.planner)) {
+      const Target8 t8 = sample_targets(*ref, origin);
+      ActionTarget at;
+      at.path_ego_m.assign(t8.path.begin(), t8.path.end());
+      at.speed_mps.assign(t8.speed.begin(), t8.speed.end());
+      auto labels = label_action(at);
+      if (labels) {
+        ReferenceHints hints;
+        if (!cues.turns.empty() && cues.turns.front().direction != "uturn")
+          hints.route_turn = cues.turns.front().direction == "left" ? Side::kLeft : Side::kRight;
+        hints.leader_present = cues.leader.has_value();
+        hints.obstacle_ahead = !cues.obstacles.empty();
+        hints.stop_line_ahead = cues.stop_line_relevant();
+        hints.yield_target = !cues.conflicts.empty();
+        hints.was_stopped = cur.speed_mps < ActionLabelOptions{}.stop_speed_threshold_mps;
+        const ReferenceClass rc = reference_class(*labels, wrap_angle(t8.yaw[kTargets - 1]), hints);
+        Candidate cand;
+        cand.class_id = std::string(rc.cls->id);
+        cand.side = rc.side;
+        cand.maneuver = maneuver_for(*rc.cls, rc.side);
+        cand.trajectory = *ref;
+        cand.intent.route_lane_id = fb.intent.route_lane_id;
+        cand.note = "expert future";
+        cand.limits = options_.planner.limits;
+        cand.curvature_max_inv_m = options_.planner.curvature_max_inv_m;
+        emit(*rc.cls, cand, check(*ref, cand.intent), true, "reference: " + rc.reason);
+      }
+    }
+  }
+
+  // Algorithm 1, lines 2-35: activated counterfactual classes, in library order.
+  for (const Activation& a : activate(cues)) {
+    if (!a.active) continue;
+    const InstructionClass& cls = *a.cls;
+    if (!options_.classes.empty() && !options_.classes.count(std::string(cls.id))) continue;
+    ++out.activated;
+    const Candidate cand = build_candidate(cues, cls, options_.planner, a.side);
+    emit(cls, cand, check(cand.trajectory, cand.intent), false, a.reason);
+  }
+  return out;
+}
+
+void GenerateSummary::add(const SceneTuples& s) {
+  ++scenes_read;
+  if (!s.fallback_executable) ++fallback_failed_scenes;
+  for (const auto& t : s.tuples) {
+    ++tuples;
+    if (t.reference) ++reference_tuples;
+    if (t.executable) ++executable;
+    ++per_class[t.class_id];
+    if (t.executable) ++per_class_exec[t.class_id];
+    if (!t.reference)
+      for (const auto& r : t.failed_rules) ++rule_failures[r];
+  }
+}
+
+std::string GenerateSummary::to_json() const {
+  auto map_json = [](const std::map<std::string, std::int64_t>& m) {
+    std::string s = "{";
+    bool first = true;
+    for (const auto& [k, v] : m) {
+      s += (first ? "" : ",") + json_string(k) + ":" + std::to_string(v);
+      first = false;
+    }
+    return s + "}";
+  };
+  return "{\"scenes_read\":" + std::to_string(scenes_read) + ",\"scenes_skipped\":" + std::to_string(scenes_skipped) +
+         ",\"skipped_by_reason\":" + map_json(skipped_by_reason) + ",\"tuples\":" + std::to_string(tuples) +
+         ",\"reference_tuples\":" + std::to_string(reference_tuples) + ",\"executable\":" + std::to_string(executable) +
+         ",\"executable_ratio\":" + format_number(executable_ratio()) +
+         ",\"fallback_failed_scenes\":" + std::to_string(fallback_failed_scenes) +
+         ",\"per_class\":" + map_json(per_class) + ",\"per_class_executable\":" + map_json(per_class_exec) +
+         ",\"rule_failures\":" + map_json(rule_failures) + "}";
+}
+
+}  // namespace cf::core

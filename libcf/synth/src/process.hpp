@@ -1,0 +1,39 @@
+#pragma once
+// Private: running SUMO's command-line tools and a self-removing temporary work directory.
+#include <string>
+#include <vector>
+
+namespace cf::synth::detail {
+
+/// mkdtemp under `root`; removed (recursively) by the destructor.
+class TempDir {
+ public:
+  explicit TempDir(const std::string& root);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string file(const std::string& name) const { return path_ + "/" + name; }
+
+ private:
+  std::string path_;
+};
+
+struct ProcessResult {
+  int exit_code = -1;     ///< -1 when it could not be started or was killed by a signal
+  std::string output;     ///< stdout + stderr (from a log file in the work directory)
+};
+
+/// Runs argv[0] (an absolute path or a name searched in PATH) in `cwd` with extra environment entries
+/// ("NAME=value"), capturing stdout and stderr into `log_file`. Never throws for a failing program.
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& cwd,
+                          const std::vector<std::string>& env, const std::string& log_file);
+
+/// Full path of an executable: `name` itself when it contains '/', else the first match in PATH; "" when
+/// not found or not executable.
+std::string find_executable(const std::string& name);
+
+/// The last `n` non-empty lines of `text`, joined with "; " (for diagnostics).
+std::string last_lines(const std::string& text, int n);
+
+}  // namespace cf::synth::detail

@@ -1,0 +1,72 @@
+#pragma once
+// The rule interface: one stateless Rule per check, a RuleResult per (rule, candidate).
+// See docs/rules.md for the precise definition of every built-in rule.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "cf/geometry/rollout.hpp"
+#include "cf/rules/thresholds.hpp"
+#include "cf/scene/scene.hpp"
+
+namespace cf::rules {
+
+class SceneContext;
+
+enum class Verdict { kPass, kFail, kNotApplicable };
+
+/// "pass", "fail", "not_applicable" (stable; used in JSON and tables).
+const char* to_string(Verdict v);
+
+/// The outcome of one rule on one candidate.
+struct RuleResult {
+  std::string rule;                 ///< dotted rule name, e.g. "safety.clearance"
+  Verdict verdict = Verdict::kNotApplicable;
+  /// The quantity compared with `threshold`, in `unit`. May be +infinity (TTC with no predicted collision);
+  /// JSON writes that as null.
+  double measured = 0.0;
+  double threshold = 0.0;
+  std::string unit;                 ///< "m", "s", "m/s"
+  /// First rollout time (us since t0) at which the rule is violated under the thresholds used; nullopt when
+  /// it passes or does not apply.
+  std::optional<std::int64_t> first_violation_us;
+  std::vector<std::string> ids;     ///< agent / lane / boundary / stop-line ids involved, most relevant first
+  std::string detail;               ///< short, deterministic explanation (or the error message)
+  bool internal_error = false;      ///< the rule threw; the candidate is not executable and needs review
+  /// Extra recorded measurements that `rederive` needs when one number is not enough (rule-specific, see
+  /// docs/rules.md). traffic.blocked_lane: one (distance_ahead_m, lateral_clearance_m) pair per blocker
+  /// ahead in the target lane, in any range.
+  std::vector<std::pair<double, double>> evidence;
+};
+
+/// What the candidate intends to do, as far as the rules need to know.
+struct CandidateIntent {
+  std::optional<std::string> target_lane_id;  ///< lane the candidate moves into / ends in (lane changes)
+  std::optional<std::string> route_lane_id;   ///< lane the route follows at t0, when known
+  bool reverse_allowed = false;               ///< reversing is part of the instruction (informative)
+};
+
+/// Everything a rule may read. All references outlive the check call.
+struct CheckContext {
+  const cf::scene::Scene& scene;
+  const SceneContext& geo;                  ///< per-scene precomputed geometry
+  const cf::geometry::Rollout& rollout;     ///< ego footprint rollout (dense states, t = 0..horizon)
+  const cf::scene::Trajectory& trajectory;  ///< the candidate, reference point, t = 0..horizon
+  const CandidateIntent& intent;
+  const Thresholds& thresholds;
+};
+
+/// A check. Stateless: `check` is const and thread-safe; it never reads files, prints or touches globals.
+/// It may throw (bug or degenerate input); the engine turns that into an internal-error result.
+class Rule {
+ public:
+  virtual ~Rule() = default;
+  virtual std::string_view name() const = 0;
+  virtual RuleResult check(const CheckContext& ctx) const = 0;
+};
+
+}  // namespace cf::rules

@@ -1,0 +1,155 @@
+#pragma once
+// cf::rules::SceneContext: the per-scene geometry every rule needs, built once per scene and shared
+// (read-only, thread-safe) by all candidates of that scene. This is where cf_rules translates the scene
+// model into cf_geometry's value types.
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cf/geometry/drivable.hpp"
+#include "cf/geometry/frenet.hpp"
+#include "cf/geometry/obstacles.hpp"
+#include "cf/rules/thresholds.hpp"
+#include "cf/scene/scene.hpp"
+
+namespace cf::rules {
+
+/// Axis-aligned bounding box (world frame, m), used as a broad phase. An empty box has min > max.
+struct Aabb {
+  Eigen::Vector2d min{1e300, 1e300};
+  Eigen::Vector2d max{-1e300, -1e300};
+  void expand(const Eigen::Vector2d& p) { min = min.cwiseMin(p); max = max.cwiseMax(p); }
+  bool contains(const Eigen::Vector2d& p) const {
+    return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
+  }
+  /// Euclidean distance between two boxes (0 when they overlap).
+  double distance(const Aabb& o) const;
+};
+Aabb aabb_of(const std::vector<Eigen::Vector2d>& pts);
+Aabb aabb_of(const cf::geometry::OrientedBox& box);
+/// One bounding box per window of `per_window` dense steps (boxes k0 .. k0 + per_window inclusive).
+std::vector<Aabb> window_aabbs(const std::vector<cf::geometry::OrientedBox>& boxes, std::size_t per_window);
+
+/// A lane prepared for queries: its Frenet frame (centreline) and its area polygon (left boundary followed
+/// by the reversed right boundary).
+struct LaneGeo {
+  std::size_t lane_index = 0;                   ///< into scene.map.lanes
+  std::string id;
+  bool bidirectional = false;
+  std::optional<cf::geometry::FrenetFrame> frame;  ///< nullopt for a degenerate centreline
+  Polygon2 area;
+  Aabb box;
+};
+
+/// A lane boundary whose crossing is forbidden from at least one side.
+struct BoundaryGeo {
+  std::string id;                ///< "<lane id>/left" or "<lane id>/right"
+  Polyline2 line;                ///< in the lane's travel direction
+  cf::scene::MarkingType marking = cf::scene::MarkingType::kNone;
+  Aabb box;
+};
+
+/// A stop line prepared for the stop-line rule: the segment from its first to its last point and the
+/// approach direction (unit vector pointing from the approach side across the line, i.e. along the
+/// controlled lanes' travel direction).
+struct StopLineGeo {
+  std::size_t stop_line_index = 0;  ///< into scene.map.stop_lines
+  std::string id;
+  Eigen::Vector2d a = Eigen::Vector2d::Zero();
+  Eigen::Vector2d b = Eigen::Vector2d::Zero();
+  Eigen::Vector2d approach_dir = Eigen::Vector2d::UnitX();
+  std::vector<std::size_t> lane_geo;  ///< indices into SceneContext::lanes() of the controlled lanes
+};
+
+/// A pedestrian/cyclist conflict zone: an occupied crosswalk or (part of) the swept path of a crossing VRU.
+struct VruZone {
+  std::string id;        ///< "crosswalk:<id>" or "swept:<agent id>"
+  std::string agent_id;  ///< the VRU that makes the zone a conflict (first by id for crosswalks)
+  Polygon2 polygon;      ///< convex for swept zones; the crosswalk polygon otherwise
+  Aabb box;
+};
+
+/// Per-agent facts at t0.
+struct AgentGeo {
+  std::size_t agent_index = 0;  ///< into scene.agents
+  std::string id;
+  cf::scene::AgentClass cls = cf::scene::AgentClass::kVehicle;
+  double speed_t0_mps = 0.0;
+  cf::geometry::OrientedBox box_t0;
+};
+
+/// Precomputed per-scene geometry. Build with `SceneContext::build`; the scene must outlive nothing here
+/// (all data is copied), but the context is only meaningful for the scene and thresholds it was built from.
+class SceneContext {
+ public:
+  /// Builds everything. Agents are rolled out on the dense grid of `t.rollout` (t = k * substep_us,
+  /// k = 0 .. horizon/substep) by interpolating their box-centre trajectories (clamped at the ends).
+  /// Throws cf::geometry::GeometryError on invalid geometry (e.g. a self-intersecting drivable polygon)
+  /// and std::invalid_argument on a rollout grid whose substep does not divide the sample step.
+  static SceneContext build(const cf::scene::Scene& scene, const Thresholds& t);
+
+  SceneContext(SceneContext&&) noexcept;
+  SceneContext& operator=(SceneContext&&) noexcept;
+  ~SceneContext();
+
+  std::int64_t substep_us() const { return substep_us_; }
+  std::int64_t sample_us() const { return sample_us_; }
+  std::int64_t horizon_us() const { return horizon_us_; }
+
+  const std::vector<AgentGeo>& agents() const { return agents_; }
+  /// Vehicles, pedestrians and cyclists (any speed). `dynamic_agent(i)` maps track i to agents() index.
+  const cf::geometry::ObstacleField& dynamic_field() const { return *dynamic_field_; }
+  std::size_t dynamic_agent(std::size_t track) const { return dynamic_agents_[track]; }
+  /// Static obstacles (class static_obstacle).
+  const cf::geometry::ObstacleField& static_field() const { return *static_field_; }
+  std::size_t static_agent(std::size_t track) const { return static_agents_[track]; }
+  /// Dense box track of agents()[i] (same grid as the ego rollout).
+  const cf::geometry::BoxTrack& agent_track(std::size_t i) const;
+  /// Broad phase: for agents()[i], one bounding box per sample interval j (covering the dense boxes at
+  /// t = j*sample .. (j+1)*sample inclusive, hence also the swept hull between them).
+  const std::vector<Aabb>& agent_window_aabbs(std::size_t i) const { return windows_.at(i); }
+
+  /// nullptr when the scene has no drivable polygons.
+  const cf::geometry::DrivableArea* drivable() const { return drivable_.get(); }
+
+  const std::vector<LaneGeo>& lanes() const { return lanes_; }
+  /// Index into lanes() of the lane with this id, or nullopt.
+  std::optional<std::size_t> lane_by_id(const std::string& id) const;
+  /// Indices into lanes() of the lanes whose area contains q (boundary counts as inside), ascending.
+  void lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& out) const;
+  /// Among lanes containing q, the one whose direction is closest to `yaw_rad` (bidirectional lanes
+  /// match either way); ties broken by lane id. nullopt when q is in no lane.
+  std::optional<std::size_t> best_lane_at(const Eigen::Vector2d& q, double yaw_rad) const;
+
+  const std::vector<BoundaryGeo>& boundaries() const { return boundaries_; }
+  const std::vector<StopLineGeo>& stop_lines() const { return stop_lines_; }
+  const std::vector<VruZone>& vru_zones() const { return vru_zones_; }
+
+ private:
+  SceneContext();
+  std::int64_t substep_us_ = 0;
+  std::int64_t sample_us_ = 0;
+  std::int64_t horizon_us_ = 0;
+  std::vector<AgentGeo> agents_;
+  std::vector<cf::geometry::BoxTrack> tracks_;  ///< per agents() entry
+  std::vector<std::vector<Aabb>> windows_;      ///< per agents() entry, per sample interval
+  std::unique_ptr<cf::geometry::ObstacleField> dynamic_field_;
+  std::unique_ptr<cf::geometry::ObstacleField> static_field_;
+  std::vector<std::size_t> dynamic_agents_;
+  std::vector<std::size_t> static_agents_;
+  std::unique_ptr<cf::geometry::DrivableArea> drivable_;
+  std::vector<LaneGeo> lanes_;
+  std::vector<BoundaryGeo> boundaries_;
+  std::vector<StopLineGeo> stop_lines_;
+  std::vector<VruZone> vru_zones_;
+};
+
+/// Crossing-number point-in-polygon test (boundary points may go either way; the polygon need not be
+/// simple). Used for lane areas, which real maps do not always make simple.
+bool point_in_ring(const Polygon2& ring, const Eigen::Vector2d& q);
+
+}  // namespace cf::rules

@@ -1,0 +1,97 @@
+#pragma once
+// cf::rules::Thresholds: every number a rule compares against, in one struct. Defaults are the paper's values
+// (MALT-Drive, /work/shared/paper/MALT-Drive.txt, Algorithm 1 and Sec. 3.4 / 4.1); values the paper does not
+// give say so. The JSON form (schemas/thresholds.schema.json) mirrors this struct field for field, with the
+// same key names; a unit test keeps the schema defaults equal to these initialisers.
+//
+// Two kinds of field:
+//  * decision thresholds (the value a measured quantity is compared with): recorded results can be
+//    re-thresholded exactly with `rederive` (see engine.hpp) when only these change;
+//  * structural parameters (rollout grid, TTC step, speed classifications, yellow deceleration, crossing
+//    angle): they change what is measured, so changing them needs a fresh run.
+
+#include <cstdint>
+#include <numbers>
+
+namespace cf::rules {
+
+/// Ego footprint rollout grid (structural).
+struct RolloutConfig {
+  std::int64_t horizon_us = 4'000'000;  ///< Algorithm 1 line 8: T = 4.0 s
+  std::int64_t sample_us = 500'000;     ///< Algorithm 1 line 8: delta t = 0.5 s
+  std::int64_t substep_us = 100'000;    ///< dense sub-step between samples; not in the paper; divides sample_us
+};
+
+/// safety.clearance: min distance ego footprint -> dynamic objects.
+struct ClearanceConfig {
+  double min_clearance_m = 0.50;  ///< Algorithm 1 line 10: "dynamic-object clearance < 0.50 m"; must be > 0
+};
+
+/// safety.ttc: constant-velocity time to collision at every rollout sample.
+struct TtcConfig {
+  double min_ttc_s = 1.50;              ///< Algorithm 1 line 10: "TTC < 1.50 s"
+  double step_s = 0.1;                  ///< projection step; not in the paper (nuPlan uses 0.1 s), structural
+  double projection_horizon_s = 4.0;    ///< how far ahead each projection looks; not in the paper, structural.
+                                        ///< No overlap within it = infinite TTC; rederive is exact for
+                                        ///< min_ttc_s <= projection_horizon_s.
+};
+
+/// map.drivable_area: footprint inside the drivable area shrunk by a margin.
+struct DrivableAreaConfig {
+  double margin_m = 0.20;  ///< Algorithm 1 line 13: "leaves the drivable polygon with a 0.20 m margin"
+};
+
+/// map.solid_boundary: footprint must not touch a forbidden boundary.
+struct SolidBoundaryConfig {
+  double min_distance_m = 0.0;  ///< Algorithm 1 line 16 ("crosses a solid boundary"): touching (distance
+                                ///< <= this) fails; 0 = the paper's crossing test
+};
+
+/// traffic.wrong_way: distance travelled against a lane's direction.
+struct WrongWayConfig {
+  double max_distance_m = 5.0;                     ///< Algorithm 1 line 16: "wrong direction for more than 5.0 m"
+  double min_heading_diff_rad = std::numbers::pi / 2.0;  ///< "against" = heading differs by more than this
+                                                          ///< (90 deg); not in the paper, structural
+};
+
+/// traffic.stop_line: stop before red lines and stop signs.
+struct StopLineConfig {
+  double min_stop_distance_m = 1.0;   ///< Algorithm 1 line 19: "stopping at least 1.0 m before the line"
+  double stopped_speed_mps = 0.3;     ///< a stop = speed <= this; paper Sec. 4.1 v_stop = 0.3 m/s, structural
+  double yellow_comfortable_decel_mps2 = 3.0;  ///< yellow counts as red when the ego can stop before the line
+                                               ///< with at most this deceleration; not in the paper (typical
+                                               ///< comfortable braking), structural
+};
+
+/// traffic.blocked_lane: target lane blocked ahead.
+struct BlockedLaneConfig {
+  double range_m = 15.0;                 ///< Algorithm 1 line 22: "blocked within 15.0 m"
+  double min_lateral_clearance_m = 0.60; ///< Algorithm 1 line 22: "lateral clearance is below 0.60 m"
+  double stopped_speed_mps = 0.3;        ///< a vehicle at or below this speed at t0 is a blocker; paper Sec. 4.1
+                                         ///< v_stop = 0.3 m/s, structural
+};
+
+/// vru.pedestrian_conflict: ego speed inside pedestrian/cyclist conflict zones.
+struct PedestrianConflictConfig {
+  double max_speed_mps = 0.50;            ///< Algorithm 1 line 25: "ego speed exceeds 0.50 m/s"
+  double moving_speed_mps = 0.3;          ///< a VRU faster than this at t0 is moving (its swept path is a zone);
+                                          ///< paper Sec. 4.1 v_stop = 0.3 m/s, structural
+  double crossing_min_angle_rad = std::numbers::pi / 6.0;  ///< a moving VRU is crossing when its heading differs
+                                          ///< from the ego heading at t0 by more than this and less than
+                                          ///< pi minus this (30 deg); not in the paper, structural
+};
+
+/// All thresholds of the rule engine. Recorded (as JSON plus digest) with every output.
+struct Thresholds {
+  RolloutConfig rollout;
+  ClearanceConfig clearance;
+  TtcConfig ttc;
+  DrivableAreaConfig drivable_area;
+  SolidBoundaryConfig solid_boundary;
+  WrongWayConfig wrong_way;
+  StopLineConfig stop_line;
+  BlockedLaneConfig blocked_lane;
+  PedestrianConflictConfig pedestrian_conflict;
+};
+
+}  // namespace cf::rules

@@ -1,0 +1,113 @@
+// traffic.blocked_lane (Algorithm 1 line 22, "the target lane is blocked within 15.0 m and lateral
+// clearance is below 0.60 m"). Target lane: intent.target_lane_id, else the lane the rollout ends in
+// (SceneContext::best_lane_at of the last state). Blockers: static obstacles, and vehicles / cyclists whose
+// speed at t0 is <= blocked_lane.stopped_speed_mps, whose t0 box overlaps the target lane and extends ahead
+// of the reference point: the ego's front-bumper midpoint at the first dense state whose centre is in the
+// target lane (t0 when it never enters it), all in the lane's Frenet frame.
+//   distance_ahead = max(0, s_min(blocker) - s_front)
+//   lateral clearance = widest free gap in the lane beside the blocker (left or right, between the blocker's
+//                       lateral extent and the lane boundary at the blocker's station) - ego width
+// Evidence records (distance_ahead, lateral clearance) per blocker; blockers with distance_ahead <= range_m
+// are in range. Measured: the minimum lateral clearance in range; fails when < min_lateral_clearance_m.
+// Not applicable when no blocker is in range or there is no target lane.
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+#include "cf/geometry/polygon.hpp"
+#include "cf/rules/registry.hpp"
+#include "rule_util.hpp"
+
+namespace cf::rules {
+namespace {
+
+using cf::scene::AgentClass;
+
+class BlockedLaneRule final : public Rule {
+ public:
+  std::string_view name() const override { return detail::kBlockedLane; }
+
+  RuleResult check(const CheckContext& ctx) const override {
+    const auto& bc = ctx.thresholds.blocked_lane;
+    RuleResult r = detail::make_result(name(), bc.min_lateral_clearance_m, "m");
+    const auto& geo = ctx.geo;
+    const auto& states = ctx.rollout.states;
+    std::optional<std::size_t> target;
+    if (ctx.intent.target_lane_id) {
+      target = geo.lane_by_id(*ctx.intent.target_lane_id);
+      if (!target) {
+        r.detail = "target lane " + *ctx.intent.target_lane_id + " not in the map";
+        return r;
+      }
+    } else {
+      target = geo.best_lane_at(states.back().box.center, states.back().box.yaw_rad);
+    }
+    if (!target || !geo.lanes()[*target].frame) {
+      r.detail = "no target lane";
+      return r;
+    }
+    const LaneGeo& lg = geo.lanes()[*target];
+    const auto& frame = *lg.frame;
+    const auto& lane = ctx.scene.map.lanes[lg.lane_index];
+    // Reference: front bumper when the rollout first has its centre in the target lane.
+    std::size_t k_ref = 0;
+    std::vector<std::size_t> tmp;
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      geo.lanes_at(states[k].box.center, tmp);
+      if (std::find(tmp.begin(), tmp.end(), *target) != tmp.end()) {
+        k_ref = k;
+        break;
+      }
+    }
+    const double s_front = frame.project(detail::front_point(states[k_ref].box)).s_m;
+    const double ego_width = ctx.scene.ego.footprint.width_m;
+
+    std::vector<std::tuple<double, double, std::string>> blockers;
+    for (const auto& a : geo.agents()) {
+      const bool stopped_vehicle = (a.cls == AgentClass::kVehicle || a.cls == AgentClass::kCyclist) &&
+                                   std::abs(a.speed_t0_mps) <= bc.stopped_speed_mps;
+      if (a.cls != AgentClass::kStaticObstacle && !stopped_vehicle) continue;
+      double s_min = detail::kInf, s_max = -detail::kInf, d_min = detail::kInf, d_max = -detail::kInf;
+      for (const auto& p : a.box_t0.corners()) {
+        const auto fp = frame.project(p);
+        s_min = std::min(s_min, fp.s_m);
+        s_max = std::max(s_max, fp.s_m);
+        d_min = std::min(d_min, fp.d_m);
+        d_max = std::max(d_max, fp.d_m);
+      }
+      if (!(s_max > s_front) || s_max < 0 || s_min > frame.length_m()) continue;
+      const double s_mid = std::clamp(0.5 * (s_min + s_max), 0.0, frame.length_m());
+      const Eigen::Vector2d c = frame.point_at(s_mid);
+      const double w_left = cf::geometry::point_polyline_distance(c, lane.left.polyline);
+      const double w_right = cf::geometry::point_polyline_distance(c, lane.right.polyline);
+      if (!(d_max > -w_right && d_min < w_left)) continue;  // not in the lane
+      const double gap = std::max(w_left - d_max, d_min + w_right);
+      blockers.emplace_back(std::max(0.0, s_min - s_front), gap - ego_width, a.id);
+    }
+    std::sort(blockers.begin(), blockers.end());
+    for (const auto& [dist, clr, id] : blockers) r.evidence.emplace_back(dist, clr);
+    r.ids.push_back(lg.id);
+    const auto dec = detail::blocked_decide(r.evidence, ctx.thresholds);
+    if (dec.verdict == Verdict::kNotApplicable) {
+      r.detail = "no blocker within range in " + lg.id;
+      return r;
+    }
+    r.verdict = dec.verdict;
+    r.measured = dec.measured;
+    r.ids.insert(r.ids.begin(), std::get<2>(blockers[static_cast<std::size_t>(dec.blocker)]));
+    if (dec.verdict == Verdict::kFail) {
+      r.first_violation_us = 0;  // the lane is blocked at the decision time
+      r.detail = "lane " + lg.id + " blocked by " + r.ids.front();
+    }
+    return r;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const Rule> make_blocked_lane_rule(const BlockedLaneConfig&) {
+  return std::make_shared<BlockedLaneRule>();
+}
+
+}  // namespace cf::rules

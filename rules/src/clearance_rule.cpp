@@ -1,0 +1,127 @@
+// safety.clearance (Algorithm 1 line 10, "dynamic-object clearance < 0.50 m"): the minimum distance between
+// the ego footprint and any vehicle, pedestrian or cyclist over the dense rollout must be at least
+// thresholds.clearance.min_clearance_m. A swept contact (overlap found between dense states) with ANY agent,
+// static obstacles included, sets the measured clearance to 0, which always fails (the threshold is > 0).
+
+#include <algorithm>
+
+#include "cf/rules/registry.hpp"
+#include "rule_util.hpp"
+
+namespace cf::rules {
+namespace {
+
+using cf::geometry::ClearanceResult;
+using cf::geometry::Rollout;
+
+Rollout prefix(const Rollout& r, std::size_t n) {
+  Rollout p;
+  p.substep_us = r.substep_us;
+  p.states.assign(r.states.begin(), r.states.begin() + static_cast<std::ptrdiff_t>(n));
+  return p;
+}
+
+std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
+  std::vector<cf::geometry::OrientedBox> boxes;
+  boxes.reserve(r.states.size());
+  for (const auto& s : r.states) boxes.push_back(s.box);
+  return window_aabbs(boxes, static_cast<std::size_t>(geo.sample_us() / geo.substep_us()));
+}
+
+// Exact broad phase for one field: lower bound a_i = min over sample windows of the window-AABB distance;
+// upper bound U = the exact dense minimum distance to the track with the smallest a_i. Tracks with
+// a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
+// field is empty.
+bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const SceneContext& geo, bool dynamic,
+                 std::vector<char>& mask) {
+  const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
+  const std::size_t n = field.size();
+  if (n == 0) return false;
+  std::vector<double> lower(n, detail::kInf);
+  std::size_t best = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& w = geo.agent_window_aabbs(dynamic ? geo.dynamic_agent(i) : geo.static_agent(i));
+    for (std::size_t j = 0; j < std::min(w.size(), ego_windows.size()); ++j)
+      lower[i] = std::min(lower[i], ego_windows[j].distance(w[j]));
+    if (lower[i] < lower[best]) best = i;
+  }
+  double upper = detail::kInf;
+  const auto& track = field.track(best);
+  for (const auto& s : r.states) {
+    const std::size_t k = std::min(detail::track_index(s.t_us, geo.substep_us()), track.boxes.size() - 1);
+    upper = std::min(upper, cf::geometry::distance(s.box, track.boxes[k]));
+  }
+  mask.assign(n, 0);
+  // The slack only absorbs rounding between the AABB and the exact box distance.
+  for (std::size_t i = 0; i < n; ++i) mask[i] = lower[i] <= upper + cf::geometry::tolerance::kCoincident_m ? 1 : 0;
+  mask[best] = 1;
+  return true;
+}
+
+class ClearanceRule final : public Rule {
+ public:
+  std::string_view name() const override { return detail::kClearance; }
+
+  RuleResult check(const CheckContext& ctx) const override {
+    const double thr = ctx.thresholds.clearance.min_clearance_m;
+    RuleResult r = detail::make_result(name(), thr, "m");
+    const SceneContext& geo = ctx.geo;
+    if (geo.agents().empty()) {
+      r.detail = "no agents";
+      return r;
+    }
+    const auto ego_windows = ego_window_aabbs(ctx.rollout, geo);
+    std::vector<char> dyn_mask, stat_mask;
+    const bool dyn_any = broad_phase(ctx.rollout, ego_windows, geo, true, dyn_mask);
+    const bool stat_any = broad_phase(ctx.rollout, ego_windows, geo, false, stat_mask);
+    const ClearanceResult dyn = dyn_any ? geo.dynamic_field().clearance(ctx.rollout, &dyn_mask) : ClearanceResult{};
+    const ClearanceResult stat = stat_any ? geo.static_field().clearance(ctx.rollout, &stat_mask) : ClearanceResult{};
+    r.measured = dyn.min_distance_m;
+    std::optional<std::int64_t> contact_us;
+    std::string contact_id;
+    if (dyn.first_contact_us) {
+      contact_us = dyn.first_contact_us;
+      contact_id = geo.agents()[geo.dynamic_agent(static_cast<std::size_t>(dyn.contact_track))].id;
+    }
+    if (stat.first_contact_us && (!contact_us || *stat.first_contact_us < *contact_us)) {
+      contact_us = stat.first_contact_us;
+      contact_id = geo.agents()[geo.static_agent(static_cast<std::size_t>(stat.contact_track))].id;
+    }
+    if (contact_us) r.measured = 0.0;
+    if (!contact_id.empty()) r.ids.push_back(contact_id);
+    if (dyn.track >= 0) {
+      const std::string& closest = geo.agents()[geo.dynamic_agent(static_cast<std::size_t>(dyn.track))].id;
+      if (std::find(r.ids.begin(), r.ids.end(), closest) == r.ids.end()) r.ids.push_back(closest);
+    }
+    if (!detail::clearance_fails(r.measured, ctx.thresholds)) {
+      r.verdict = Verdict::kPass;
+      r.detail = dyn.track >= 0 ? "closest dynamic agent " + r.ids.front() : "no dynamic agents";
+      return r;
+    }
+    r.verdict = Verdict::kFail;
+    // First dense time the clearance drops below the threshold: the minimum over a rollout prefix is
+    // monotone in the prefix length, so bisect on it.
+    std::optional<std::int64_t> first = contact_us;
+    if (dyn.min_distance_m < thr) {
+      std::size_t lo = 1, hi = ctx.rollout.states.size();
+      while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (geo.dynamic_field().clearance(prefix(ctx.rollout, mid), &dyn_mask).min_distance_m < thr)
+          hi = mid;
+        else
+          lo = mid + 1;
+      }
+      const std::int64_t t_dist = ctx.rollout.states[lo - 1].t_us;
+      if (!first || t_dist < *first) first = t_dist;
+    }
+    r.first_violation_us = first;
+    r.detail = contact_us ? "contact with " + contact_id : "too close to " + r.ids.front();
+    return r;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const Rule> make_clearance_rule(const ClearanceConfig&) { return std::make_shared<ClearanceRule>(); }
+
+}  // namespace cf::rules

@@ -1,0 +1,101 @@
+// RuleEngine and re-thresholding.
+
+#include "cf/rules/engine.hpp"
+
+#include <exception>
+#include <stdexcept>
+
+#include "rule_util.hpp"
+
+namespace cf::rules {
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::kPass: return "pass";
+    case Verdict::kFail: return "fail";
+    case Verdict::kNotApplicable: return "not_applicable";
+  }
+  return "not_applicable";
+}
+
+RuleEngine::RuleEngine(Registry registry, Thresholds thresholds)
+    : registry_(std::move(registry)), thresholds_(thresholds) {}
+
+cf::geometry::Rollout RuleEngine::rollout(const cf::scene::Scene& scene, const cf::scene::Trajectory& traj) const {
+  if (traj.empty()) throw std::invalid_argument("RuleEngine: empty ego trajectory");
+  cf::geometry::RolloutOptions opt;
+  opt.horizon_us = thresholds_.rollout.horizon_us;
+  opt.sample_us = thresholds_.rollout.sample_us;
+  opt.substep_us = thresholds_.rollout.substep_us;
+  const auto& fp = scene.ego.footprint;
+  return cf::geometry::rollout_footprint(traj.t_us, traj.pose, traj.speed_mps, fp.length_m, fp.width_m,
+                                         fp.ref_to_center_m, opt);
+}
+
+CheckReport RuleEngine::check(const SceneContext& geo, const cf::scene::Scene& scene,
+                              const cf::scene::Trajectory& ego_ref_trajectory, const CandidateIntent& intent) const {
+  const auto& ro = thresholds_.rollout;
+  if (geo.substep_us() != ro.substep_us || geo.sample_us() != ro.sample_us || geo.horizon_us() != ro.horizon_us)
+    throw std::invalid_argument("RuleEngine::check: SceneContext built with a different rollout grid");
+  const cf::geometry::Rollout ro_ego = rollout(scene, ego_ref_trajectory);
+  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_};
+  CheckReport report;
+  report.executable = true;
+  for (const auto& rule : registry_.rules()) {
+    RuleResult r;
+    try {
+      r = rule->check(ctx);
+      r.rule = std::string(rule->name());
+    } catch (const std::exception& e) {
+      r = RuleResult{};
+      r.rule = std::string(rule->name());
+      r.verdict = Verdict::kFail;
+      r.threshold = decision_threshold(r.rule, thresholds_);
+      r.internal_error = true;
+      r.detail = std::string("internal error: ") + e.what();
+    }
+    if (r.verdict == Verdict::kFail || r.internal_error) report.executable = false;
+    report.results.push_back(std::move(r));
+  }
+  return report;
+}
+
+double decision_threshold(std::string_view rule, const Thresholds& t) {
+  using namespace detail;
+  if (rule == kClearance) return t.clearance.min_clearance_m;
+  if (rule == kTtc) return t.ttc.min_ttc_s;
+  if (rule == kDrivableArea) return t.drivable_area.margin_m;
+  if (rule == kSolidBoundary) return t.solid_boundary.min_distance_m;
+  if (rule == kWrongWay) return t.wrong_way.max_distance_m;
+  if (rule == kStopLine) return t.stop_line.min_stop_distance_m;
+  if (rule == kBlockedLane) return t.blocked_lane.min_lateral_clearance_m;
+  if (rule == kPedestrianConflict) return t.pedestrian_conflict.max_speed_mps;
+  return 0.0;
+}
+
+Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
+  using namespace detail;
+  if (recorded.internal_error) return Verdict::kFail;
+  const std::string_view rule = recorded.rule;
+  if (rule == kBlockedLane) return blocked_decide(recorded.evidence, t).verdict;
+  if (recorded.verdict == Verdict::kNotApplicable) return Verdict::kNotApplicable;
+  const double m = recorded.measured;
+  bool fails = false;
+  if (rule == kClearance) fails = clearance_fails(m, t);
+  else if (rule == kTtc) fails = ttc_fails(m, t);
+  else if (rule == kDrivableArea) fails = drivable_fails(m, t);
+  else if (rule == kSolidBoundary) fails = solid_boundary_fails(m, t);
+  else if (rule == kWrongWay) fails = wrong_way_fails(m, t);
+  else if (rule == kStopLine) fails = stop_line_fails(m, t);
+  else if (rule == kPedestrianConflict) fails = pedestrian_fails(m, t);
+  else return recorded.verdict;
+  return fails ? Verdict::kFail : Verdict::kPass;
+}
+
+bool executable_from(const std::vector<RuleResult>& recorded, const Thresholds& t) {
+  for (const auto& r : recorded)
+    if (r.internal_error || rederive(r, t) == Verdict::kFail) return false;
+  return true;
+}
+
+}  // namespace cf::rules

@@ -1,0 +1,99 @@
+#pragma once
+// Private helpers shared by the rule files and the engine: rule names, the verdict decisions (one function
+// per rule, used both by the fresh check and by `rederive`, so the two agree by construction), and small
+// geometric helpers.
+
+#include <cmath>
+#include <limits>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "cf/geometry/rollout.hpp"
+#include "cf/rules/rule.hpp"
+#include "cf/rules/scene_context.hpp"
+#include "cf/rules/thresholds.hpp"
+
+namespace cf::rules::detail {
+
+inline constexpr std::string_view kClearance = "safety.clearance";
+inline constexpr std::string_view kTtc = "safety.ttc";
+inline constexpr std::string_view kDrivableArea = "map.drivable_area";
+inline constexpr std::string_view kSolidBoundary = "map.solid_boundary";
+inline constexpr std::string_view kWrongWay = "traffic.wrong_way";
+inline constexpr std::string_view kStopLine = "traffic.stop_line";
+inline constexpr std::string_view kBlockedLane = "traffic.blocked_lane";
+inline constexpr std::string_view kPedestrianConflict = "vru.pedestrian_conflict";
+
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Verdicts of applicable rules from their measured value (see docs/rules.md for the comparators).
+inline bool clearance_fails(double measured_m, const Thresholds& t) { return measured_m < t.clearance.min_clearance_m; }
+inline bool ttc_fails(double measured_s, const Thresholds& t) { return measured_s < t.ttc.min_ttc_s; }
+inline bool drivable_fails(double measured_m, const Thresholds& t) { return measured_m < t.drivable_area.margin_m; }
+inline bool solid_boundary_fails(double measured_m, const Thresholds& t) {
+  return measured_m <= t.solid_boundary.min_distance_m;
+}
+inline bool wrong_way_fails(double measured_m, const Thresholds& t) { return measured_m > t.wrong_way.max_distance_m; }
+inline bool stop_line_fails(double measured_m, const Thresholds& t) {
+  return measured_m < t.stop_line.min_stop_distance_m;
+}
+inline bool pedestrian_fails(double measured_mps, const Thresholds& t) {
+  return measured_mps > t.pedestrian_conflict.max_speed_mps;
+}
+
+/// traffic.blocked_lane from its evidence (distance_ahead_m, lateral_clearance_m) per blocker: the verdict,
+/// the measured value (minimum lateral clearance of the blockers in range) and the index of that blocker.
+struct BlockedDecision {
+  Verdict verdict = Verdict::kNotApplicable;
+  double measured = 0.0;
+  int blocker = -1;
+};
+inline BlockedDecision blocked_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t) {
+  BlockedDecision d;
+  for (std::size_t i = 0; i < evidence.size(); ++i) {
+    if (!(evidence[i].first <= t.blocked_lane.range_m)) continue;
+    if (d.blocker < 0 || evidence[i].second < d.measured) {
+      d.measured = evidence[i].second;
+      d.blocker = static_cast<int>(i);
+    }
+  }
+  if (d.blocker >= 0)
+    d.verdict = d.measured < t.blocked_lane.min_lateral_clearance_m ? Verdict::kFail : Verdict::kPass;
+  return d;
+}
+
+/// Front-bumper midpoint of a box.
+inline Eigen::Vector2d front_point(const cf::geometry::OrientedBox& b) {
+  return b.center + b.half_length_m * Eigen::Vector2d(std::cos(b.yaw_rad), std::sin(b.yaw_rad));
+}
+
+/// Bounding box of the whole rollout.
+inline Aabb rollout_aabb(const cf::geometry::Rollout& r) {
+  Aabb a;
+  for (const auto& s : r.states) {
+    const Aabb b = aabb_of(s.box);
+    a.expand(b.min);
+    a.expand(b.max);
+  }
+  return a;
+}
+
+/// Index of the dense state of an agent track at rollout time t_us.
+inline std::size_t track_index(std::int64_t t_us, std::int64_t substep_us) {
+  return static_cast<std::size_t>(t_us / substep_us);
+}
+
+/// A result pre-filled with name, threshold and unit.
+inline RuleResult make_result(std::string_view name, double threshold, const char* unit) {
+  RuleResult r;
+  r.rule.assign(name.data(), name.size());
+  r.threshold = threshold;
+  r.unit.assign(unit);
+  return r;
+}
+
+/// Convex hull (Andrew's monotone chain), counter-clockwise, no repeated points.
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts);
+
+}  // namespace cf::rules::detail

@@ -1,0 +1,297 @@
+// SceneContext: scene -> cf_geometry translation, done once per scene.
+
+#include "cf/rules/scene_context.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cf/geometry/error.hpp"
+#include "cf/geometry/polygon.hpp"
+#include "rule_util.hpp"
+
+namespace cf::rules {
+
+using cf::geometry::BoxTrack;
+using cf::geometry::OrientedBox;
+using cf::scene::AgentClass;
+using cf::scene::MarkingType;
+
+double Aabb::distance(const Aabb& o) const {
+  const double dx = std::max({0.0, o.min.x() - max.x(), min.x() - o.max.x()});
+  const double dy = std::max({0.0, o.min.y() - max.y(), min.y() - o.max.y()});
+  return std::hypot(dx, dy);
+}
+
+Aabb aabb_of(const std::vector<Eigen::Vector2d>& pts) {
+  Aabb a;
+  for (const auto& p : pts) a.expand(p);
+  return a;
+}
+
+Aabb aabb_of(const OrientedBox& box) {
+  const double c = std::abs(std::cos(box.yaw_rad)), s = std::abs(std::sin(box.yaw_rad));
+  const Eigen::Vector2d ext(c * box.half_length_m + s * box.half_width_m, s * box.half_length_m + c * box.half_width_m);
+  Aabb a;
+  a.min = box.center - ext;
+  a.max = box.center + ext;
+  return a;
+}
+
+bool point_in_ring(const Polygon2& ring, const Eigen::Vector2d& q) {
+  const auto& v = ring.vertices;
+  const std::size_t n = v.size();
+  if (n < 3) return false;
+  bool inside = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Eigen::Vector2d& a = v[i];
+    const Eigen::Vector2d& b = v[j];
+    if ((a.y() > q.y()) != (b.y() > q.y())) {
+      const double x = a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+      if (q.x() < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
+namespace detail {
+std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> h(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
+    h[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
+    h[k++] = pts[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+}  // namespace detail
+
+std::vector<Aabb> window_aabbs(const std::vector<OrientedBox>& boxes, std::size_t per_window) {
+  std::vector<Aabb> out;
+  for (std::size_t k0 = 0; k0 + 1 < boxes.size(); k0 += per_window) {
+    Aabb a;
+    for (std::size_t k = k0; k <= std::min(k0 + per_window, boxes.size() - 1); ++k) {
+      const Aabb b = aabb_of(boxes[k]);
+      a.expand(b.min);
+      a.expand(b.max);
+    }
+    out.push_back(a);
+  }
+  return out;
+}
+
+SceneContext::SceneContext() = default;
+SceneContext::SceneContext(SceneContext&&) noexcept = default;
+SceneContext& SceneContext::operator=(SceneContext&&) noexcept = default;
+SceneContext::~SceneContext() = default;
+
+const BoxTrack& SceneContext::agent_track(std::size_t i) const { return tracks_.at(i); }
+
+std::optional<std::size_t> SceneContext::lane_by_id(const std::string& id) const {
+  for (std::size_t i = 0; i < lanes_.size(); ++i)
+    if (lanes_[i].id == id) return i;
+  return std::nullopt;
+}
+
+void SceneContext::lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& out) const {
+  out.clear();
+  for (std::size_t i = 0; i < lanes_.size(); ++i)
+    if (lanes_[i].box.contains(q) && point_in_ring(lanes_[i].area, q)) out.push_back(i);
+}
+
+std::optional<std::size_t> SceneContext::best_lane_at(const Eigen::Vector2d& q, double yaw_rad) const {
+  std::vector<std::size_t> in;
+  lanes_at(q, in);
+  std::optional<std::size_t> best;
+  double best_diff = detail::kInf;
+  for (const std::size_t i : in) {
+    const auto& lane = lanes_[i];
+    if (!lane.frame) continue;
+    const double h = lane.frame->heading_at(lane.frame->project(q).s_m);
+    double diff = std::abs(wrap_angle(yaw_rad - h));
+    if (lane.bidirectional) diff = std::min(diff, std::numbers::pi - diff);
+    if (diff < best_diff) {  // strict: the lower index (= lower id) wins ties
+      best_diff = diff;
+      best = i;
+    }
+  }
+  return best;
+}
+
+SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds& t) {
+  const auto& ro = t.rollout;
+  if (ro.substep_us <= 0 || ro.sample_us <= 0 || ro.horizon_us <= 0 || ro.sample_us % ro.substep_us != 0 ||
+      ro.horizon_us % ro.sample_us != 0)
+    throw std::invalid_argument("SceneContext::build: rollout grid must satisfy substep | sample | horizon");
+  SceneContext c;
+  c.substep_us_ = ro.substep_us;
+  c.sample_us_ = ro.sample_us;
+  c.horizon_us_ = ro.horizon_us;
+  const std::size_t n_dense = static_cast<std::size_t>(ro.horizon_us / ro.substep_us) + 1;
+
+  // Agents on the dense grid.
+  std::vector<BoxTrack> dyn_tracks, static_tracks;
+  for (std::size_t ai = 0; ai < scene.agents.size(); ++ai) {
+    const auto& a = scene.agents[ai];
+    if (a.trajectory.empty())
+      throw std::invalid_argument("SceneContext::build: agent '" + a.id + "' has an empty trajectory");
+    BoxTrack track;
+    track.boxes.reserve(n_dense);
+    track.velocity_mps.reserve(n_dense);
+    for (std::size_t k = 0; k < n_dense; ++k) {
+      const std::int64_t tk = static_cast<std::int64_t>(k) * ro.substep_us;
+      const Pose2 p = cf::scene::interpolate_pose(a.trajectory, tk);
+      const double v = cf::scene::interpolate_speed(a.trajectory, tk);
+      OrientedBox b;
+      b.center = p.position;
+      b.yaw_rad = p.yaw_rad;
+      b.half_length_m = 0.5 * a.length_m;
+      b.half_width_m = 0.5 * a.width_m;
+      track.boxes.push_back(b);
+      track.velocity_mps.emplace_back(v * std::cos(p.yaw_rad), v * std::sin(p.yaw_rad));
+    }
+    AgentGeo g;
+    g.agent_index = ai;
+    g.id = a.id;
+    g.cls = a.cls;
+    g.speed_t0_mps = cf::scene::interpolate_speed(a.trajectory, 0);
+    g.box_t0 = track.boxes.front();
+    if (a.cls == AgentClass::kStaticObstacle) {
+      c.static_agents_.push_back(c.agents_.size());
+      static_tracks.push_back(track);
+    } else {
+      c.dynamic_agents_.push_back(c.agents_.size());
+      dyn_tracks.push_back(track);
+    }
+    c.agents_.push_back(std::move(g));
+    c.windows_.push_back(window_aabbs(track.boxes, static_cast<std::size_t>(ro.sample_us / ro.substep_us)));
+    c.tracks_.push_back(std::move(track));
+  }
+  c.dynamic_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(dyn_tracks), ro.substep_us);
+  c.static_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(static_tracks), ro.substep_us);
+
+  if (!scene.map.drivable.empty()) c.drivable_ = std::make_unique<cf::geometry::DrivableArea>(scene.map.drivable);
+
+  // Lanes: Frenet frame + area polygon; forbidden boundaries.
+  for (std::size_t li = 0; li < scene.map.lanes.size(); ++li) {
+    const auto& lane = scene.map.lanes[li];
+    LaneGeo g;
+    g.lane_index = li;
+    g.id = lane.id;
+    g.bidirectional = lane.bidirectional || lane.type == cf::scene::LaneType::kBidirectional;
+    try {
+      g.frame.emplace(lane.centerline);
+    } catch (const cf::geometry::GeometryError&) {
+      g.frame.reset();  // degenerate centreline: the lane still has an area, but no direction
+    }
+    if (lane.left.polyline.size() >= 2 && lane.right.polyline.size() >= 2) {
+      g.area.vertices = lane.left.polyline;
+      g.area.vertices.insert(g.area.vertices.end(), lane.right.polyline.rbegin(), lane.right.polyline.rend());
+    }
+    g.box = aabb_of(g.area.vertices);
+    c.lanes_.push_back(std::move(g));
+    for (const auto* side : {&lane.left, &lane.right}) {
+      const bool forbidden_somewhere = cf::scene::crossing_forbidden(side->marking, true) ||
+                                       cf::scene::crossing_forbidden(side->marking, false);
+      if (!forbidden_somewhere || side->polyline.size() < 2) continue;
+      BoundaryGeo b;
+      b.id = lane.id + (side == &lane.left ? "/left" : "/right");
+      b.line = side->polyline;
+      b.marking = side->marking;
+      b.box = aabb_of(b.line);
+      c.boundaries_.push_back(std::move(b));
+    }
+  }
+
+  // Stop lines.
+  for (std::size_t si = 0; si < scene.map.stop_lines.size(); ++si) {
+    const auto& sl = scene.map.stop_lines[si];
+    if (sl.line.size() < 2) continue;
+    StopLineGeo g;
+    g.stop_line_index = si;
+    g.id = sl.id;
+    g.a = sl.line.front();
+    g.b = sl.line.back();
+    const Eigen::Vector2d u = g.b - g.a;
+    if (u.norm() <= cf::geometry::tolerance::kCoincident_m) continue;
+    // Default: the line is digitised from the right edge to the left edge as seen by approaching traffic.
+    g.approach_dir = Eigen::Vector2d(u.y(), -u.x()).normalized();
+    bool oriented = false;
+    for (const auto& lid : sl.lane_ids) {
+      const auto gi = c.lane_by_id(lid);
+      if (!gi) continue;
+      g.lane_geo.push_back(*gi);
+      const auto& lg = c.lanes_[*gi];
+      if (oriented || !lg.frame) continue;
+      const double h = lg.frame->heading_at(lg.frame->project(0.5 * (g.a + g.b)).s_m);
+      const Eigen::Vector2d dir(std::cos(h), std::sin(h));
+      if (dir.dot(g.approach_dir) < 0) g.approach_dir = -g.approach_dir;
+      oriented = true;
+    }
+    std::sort(g.lane_geo.begin(), g.lane_geo.end());
+    c.stop_lines_.push_back(std::move(g));
+  }
+
+  // Pedestrian / cyclist conflict zones.
+  const auto& pc = t.pedestrian_conflict;
+  auto is_vru = [](AgentClass k) { return k == AgentClass::kPedestrian || k == AgentClass::kCyclist; };
+  for (const auto& cw : scene.map.crosswalks) {
+    if (cw.polygon.vertices.size() < 3) continue;
+    for (std::size_t i = 0; i < c.agents_.size(); ++i) {
+      if (!is_vru(c.agents_[i].cls)) continue;
+      bool on = false;
+      for (const auto& b : c.tracks_[i].boxes)
+        if (cf::geometry::intersects(b, cw.polygon)) {
+          on = true;
+          break;
+        }
+      if (!on) continue;
+      VruZone z;
+      z.id = "crosswalk:" + cw.id;
+      z.agent_id = c.agents_[i].id;
+      z.polygon = cw.polygon;
+      z.box = aabb_of(z.polygon.vertices);
+      c.vru_zones_.push_back(std::move(z));
+      break;  // agents are in id order: the first VRU names the zone
+    }
+  }
+  const double ego_yaw = scene.ego.history.empty() ? 0.0 : scene.ego.current().pose.yaw_rad;
+  const std::size_t per_sample = static_cast<std::size_t>(ro.sample_us / ro.substep_us);
+  for (std::size_t i = 0; i < c.agents_.size(); ++i) {
+    const auto& g = c.agents_[i];
+    if (!is_vru(g.cls) || !(std::abs(g.speed_t0_mps) > pc.moving_speed_mps)) continue;
+    const double heading = g.box_t0.yaw_rad + (g.speed_t0_mps < 0 ? std::numbers::pi : 0.0);
+    const double diff = std::abs(wrap_angle(heading - ego_yaw));
+    if (!(diff > pc.crossing_min_angle_rad && diff < std::numbers::pi - pc.crossing_min_angle_rad)) continue;
+    // Swept path: the hull of the boxes over each sample interval (conservative for turning VRUs).
+    const auto& boxes = c.tracks_[i].boxes;
+    for (std::size_t k0 = 0; k0 + 1 < boxes.size(); k0 += per_sample) {
+      std::vector<Eigen::Vector2d> pts;
+      for (std::size_t k = k0; k <= std::min(k0 + per_sample, boxes.size() - 1); ++k)
+        for (const auto& p : boxes[k].corners()) pts.push_back(p);
+      VruZone z;
+      z.id = "swept:" + g.id;
+      z.agent_id = g.id;
+      z.polygon.vertices = detail::convex_hull(std::move(pts));
+      if (z.polygon.vertices.size() < 3) continue;
+      z.box = aabb_of(z.polygon.vertices);
+      c.vru_zones_.push_back(std::move(z));
+    }
+  }
+  return c;
+}
+
+}  // namespace cf::rules

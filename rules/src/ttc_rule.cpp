@@ -1,0 +1,113 @@
+// safety.ttc (Algorithm 1 line 10, "TTC < 1.50 s"): at every rollout sample (0.5 s), the ego box and each
+// relevant agent box are projected forward at constant velocity along their headings in steps of
+// thresholds.ttc.step_s up to thresholds.ttc.projection_horizon_s; the first overlap time is the TTC
+// (cf::geometry::time_to_collision). The minimum over samples and agents must be >= min_ttc_s.
+// Relevant agents: all, except an agent BEHIND the ego (ego-frame x < 0) in the ego's own lane (a lane
+// containing the ego centre at t0 that is not a lane the candidate moves into). Lanes the candidate moves
+// into (intent.target_lane_id and every lane the rollout samples enter) keep vehicles approaching from behind.
+
+#include <algorithm>
+#include <cmath>
+
+#include "cf/geometry/obstacles.hpp"
+#include "cf/rules/registry.hpp"
+#include "rule_util.hpp"
+
+namespace cf::rules {
+namespace {
+
+using cf::geometry::OrientedBox;
+
+// Closest approach of two discs moving at constant relative velocity within [0, horizon]: a conservative
+// broad phase for the TTC projection (no overlap is possible when it exceeds the sum of the radii).
+double closest_approach(const Eigen::Vector2d& p, const Eigen::Vector2d& v, double horizon_s) {
+  const double vv = v.squaredNorm();
+  double t = vv > 0 ? -p.dot(v) / vv : 0.0;
+  t = std::clamp(t, 0.0, horizon_s);
+  return (p + t * v).norm();
+}
+
+class TtcRule final : public Rule {
+ public:
+  std::string_view name() const override { return detail::kTtc; }
+
+  RuleResult check(const CheckContext& ctx) const override {
+    const auto& tc = ctx.thresholds.ttc;
+    RuleResult r = detail::make_result(name(), tc.min_ttc_s, "s");
+    const SceneContext& geo = ctx.geo;
+    if (geo.agents().empty()) {
+      r.detail = "no agents";
+      return r;
+    }
+    const auto& states = ctx.rollout.states;
+    // Own lanes and lanes moved into.
+    std::vector<std::size_t> origin, entered, tmp;
+    geo.lanes_at(states.front().box.center, origin);
+    if (ctx.intent.target_lane_id)
+      if (const auto li = geo.lane_by_id(*ctx.intent.target_lane_id)) entered.push_back(*li);
+    for (const auto& s : states) {
+      geo.lanes_at(s.box.center, tmp);
+      for (const std::size_t li : tmp)
+        if (std::find(origin.begin(), origin.end(), li) == origin.end()) entered.push_back(li);
+    }
+    std::vector<std::size_t> own;
+    for (const std::size_t li : origin)
+      if (std::find(entered.begin(), entered.end(), li) == entered.end()) own.push_back(li);
+    const bool ego_in_no_lane = origin.empty();
+
+    double best = detail::kInf;
+    int best_agent = -1;
+    std::optional<std::int64_t> first;
+    for (const auto& s : states) {
+      if (s.t_us % geo.sample_us() != 0) continue;
+      const OrientedBox& e = s.box;
+      const Eigen::Vector2d ex(std::cos(e.yaw_rad), std::sin(e.yaw_rad));
+      const Eigen::Vector2d ve = s.speed_mps * ex;
+      const double re = std::hypot(e.half_length_m, e.half_width_m);
+      const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
+      for (std::size_t i = 0; i < geo.agents().size(); ++i) {
+        const auto& track = geo.agent_track(i);
+        const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
+        const Eigen::Vector2d vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
+        const Eigen::Vector2d rel = b.center - e.center;
+        if (rel.dot(ex) < 0) {  // behind the ego: skip when in the ego's own lane
+          bool in_own = false;
+          if (ego_in_no_lane) {
+            const Eigen::Vector2d ey(-ex.y(), ex.x());
+            in_own = std::abs(rel.dot(ey)) <= e.half_width_m + b.half_width_m;
+          } else {
+            geo.lanes_at(b.center, tmp);
+            for (const std::size_t li : tmp) in_own = in_own || std::find(own.begin(), own.end(), li) != own.end();
+          }
+          if (in_own) continue;
+        }
+        const double rb = std::hypot(b.half_length_m, b.half_width_m);
+        if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) continue;
+        const auto ttc = cf::geometry::time_to_collision(e, ve, b, vb, tc.projection_horizon_s, tc.step_s);
+        if (!ttc) continue;
+        if (*ttc < best) {
+          best = *ttc;
+          best_agent = static_cast<int>(i);
+        }
+        if (detail::ttc_fails(*ttc, ctx.thresholds) && !first) first = s.t_us;
+      }
+    }
+    r.measured = best;
+    if (best_agent >= 0) r.ids.push_back(geo.agents()[static_cast<std::size_t>(best_agent)].id);
+    if (detail::ttc_fails(best, ctx.thresholds)) {
+      r.verdict = Verdict::kFail;
+      r.first_violation_us = first;
+      r.detail = "predicted collision with " + r.ids.front();
+    } else {
+      r.verdict = Verdict::kPass;
+      r.detail = best_agent >= 0 ? "closest predicted collision with " + r.ids.front() : "no predicted collision";
+    }
+    return r;
+  }
+};
+
+}  // namespace
+
+std::shared_ptr<const Rule> make_ttc_rule(const TtcConfig&) { return std::make_shared<TtcRule>(); }
+
+}  // namespace cf::rules

@@ -1,0 +1,58 @@
+#pragma once
+// OpenDRIVE reference-line geometry (ASAM OpenDRIVE "Geometries", see ../shared/formats/opendrive.md §2).
+//
+// Frame: the OpenDRIVE inertial frame, which is our right-handed world frame (x east, y north, heading CCW
+// in radians from +x). s is the road's reference-line coordinate in metres.
+
+#include <vector>
+
+#include "cf/base/pose.hpp"
+
+namespace cf::io::odr {
+
+enum class GeometryKind { kLine, kArc, kSpiral, kPoly3, kParamPoly3 };
+
+/// One `<geometry>` record of a `<planView>`: covers road s in [s0_m, s0_m + length_m).
+struct Geometry {
+  GeometryKind kind = GeometryKind::kLine;
+  double s0_m = 0.0;
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double hdg_rad = 0.0;
+  double length_m = 0.0;
+  // arc
+  double curvature_1pm = 0.0;
+  // spiral (clothoid): curvature varies linearly from curv_start to curv_end over length_m
+  double curv_start_1pm = 0.0;
+  double curv_end_1pm = 0.0;
+  // poly3 (deprecated): local v = a + b u + c u^2 + d u^3, u along hdg
+  double a = 0.0, b = 0.0, c = 0.0, d = 0.0;
+  // paramPoly3: u(p) = aU + bU p + cU p^2 + dU p^3, v(p) likewise
+  double au = 0.0, bu = 0.0, cu = 0.0, du = 0.0;
+  double av = 0.0, bv = 0.0, cv = 0.0, dv = 0.0;
+  bool normalized = false;  ///< paramPoly3 pRange="normalized" (p = ds/length) instead of "arcLength" (p = ds)
+};
+
+/// Pose and curvature of the reference line at one s.
+struct RefPoint {
+  Pose2 pose;                ///< position (m) and heading (rad) of the reference line
+  double curvature_1pm = 0;  ///< signed curvature, > 0 turns left
+  /// |d position / d s|: 1 except for a paramPoly3 whose parameter is not its true arc length.
+  double speed = 1.0;
+};
+
+/// Evaluates `g` at ds = s - g.s0_m (clamped to [0, length]). Spirals are integrated numerically with
+/// composite Gauss-Legendre quadrature (error far below 1e-9 m for road-sized segments); poly3 inverts its
+/// arc length with Newton's method on the same quadrature.
+RefPoint evaluate(const Geometry& g, double ds_m);
+
+/// A road's plan view: geometries sorted by s0_m. `evaluate(s)` picks the geometry containing s
+/// (the last one for s past the end) and evaluates it. Precondition: !geometries.empty().
+struct PlanView {
+  std::vector<Geometry> geometries;
+  RefPoint evaluate(double s_m) const;
+  /// Index of the geometry covering s (the last one with s0_m <= s; 0 for s below the first).
+  std::size_t index_at(double s_m) const;
+};
+
+}  // namespace cf::io::odr

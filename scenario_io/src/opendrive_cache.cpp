@@ -1,0 +1,488 @@
+// SHA-256, the OpenDRIVE network summary and the converted-map cache (JSON, exact doubles).
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include "cf/io/opendrive_cache.hpp"
+
+namespace cf::io {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+constexpr std::array<std::uint32_t, 64> kK = {
+    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5, 0xd807aa98,
+    0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786,
+    0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8,
+    0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13,
+    0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819,
+    0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a,
+    0x5b9cca4f, 0x682e6ff3, 0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7,
+    0xc67178f2};
+
+std::uint32_t rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+// --- binary payload of the scene map ----------------------------------------------------------------------
+// Little-endian IEEE doubles copied bit for bit (exact round trip), strings and arrays length-prefixed.
+
+class Out {
+ public:
+  void u64(std::uint64_t v) { buf_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void i64(std::int64_t v) { buf_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void f64(double v) { buf_.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void b(bool v) { buf_.push_back(v ? 1 : 0); }
+  void str(const std::string& v) {
+    u64(v.size());
+    buf_.append(v);
+  }
+  void strs(const std::vector<std::string>& v) {
+    u64(v.size());
+    for (const auto& x : v) str(x);
+  }
+  void pts(const std::vector<Eigen::Vector2d>& v) {
+    u64(v.size());
+    for (const auto& p : v) f64(p.x()), f64(p.y());
+  }
+  void opt_str(const std::optional<std::string>& v) {
+    b(v.has_value());
+    if (v) str(*v);
+  }
+  std::string buf_;
+};
+
+class In {
+ public:
+  In(std::string_view data, std::string& where) : d_(data), where_(where) {}
+  template <typename T>
+  T raw() {
+    if (pos_ + sizeof(T) > d_.size()) throw std::runtime_error("truncated at byte " + std::to_string(pos_));
+    T v;
+    std::memcpy(&v, d_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  std::uint64_t count() {
+    const auto n = raw<std::uint64_t>();
+    if (n > d_.size() - pos_) throw std::runtime_error("bad length at byte " + std::to_string(pos_));
+    return n;
+  }
+  bool b() { return raw<char>() != 0; }
+  double f64() { return raw<double>(); }
+  std::string str() {
+    const auto n = count();
+    std::string v(d_.substr(pos_, n));
+    pos_ += n;
+    return v;
+  }
+  std::vector<std::string> strs() {
+    std::vector<std::string> v(count());
+    for (auto& x : v) x = str();
+    return v;
+  }
+  std::vector<Eigen::Vector2d> pts() {
+    std::vector<Eigen::Vector2d> v(count());
+    for (auto& p : v) {
+      const double x = f64();
+      p = {x, f64()};
+    }
+    return v;
+  }
+  std::optional<std::string> opt_str() {
+    if (!b()) return std::nullopt;
+    return str();
+  }
+  template <typename E, typename F>
+  E en(F&& from) {
+    const std::string v = str();
+    const auto e = from(v);
+    if (!e) throw std::runtime_error("unknown enum value '" + v + "'");
+    return *e;
+  }
+  bool done() const { return pos_ == d_.size(); }
+  std::string& where_ref() { return where_; }
+
+ private:
+  std::string_view d_;
+  std::size_t pos_ = 0;
+  std::string& where_;
+};
+
+std::string map_to_binary(const scene::Map& m) {
+  Out o;
+  o.str(m.name);
+  o.u64(m.lanes.size());
+  for (const auto& l : m.lanes) {
+    o.str(l.id);
+    o.str(scene::to_string(l.type));
+    o.pts(l.centerline);
+    o.pts(l.left.polyline);
+    o.str(scene::to_string(l.left.marking));
+    o.pts(l.right.polyline);
+    o.str(scene::to_string(l.right.marking));
+    o.b(l.bidirectional);
+    o.b(l.speed_limit_mps.has_value());
+    if (l.speed_limit_mps) o.f64(*l.speed_limit_mps);
+    o.strs(l.successors);
+    o.strs(l.predecessors);
+    for (const auto* n : {&l.left_neighbor, &l.right_neighbor}) {
+      o.b(n->has_value());
+      if (*n) o.str((*n)->lane_id), o.b((*n)->same_direction);
+    }
+    o.opt_str(l.junction_id);
+    o.opt_str(l.turn);
+  }
+  o.u64(m.drivable.size());
+  for (const auto& d : m.drivable) {
+    o.pts(d.outer.vertices);
+    o.u64(d.holes.size());
+    for (const auto& h : d.holes) o.pts(h.vertices);
+  }
+  o.u64(m.zones.size());
+  for (const auto& z : m.zones) o.str(z.id), o.str(scene::to_string(z.kind)), o.pts(z.polygon.vertices);
+  o.u64(m.crosswalks.size());
+  for (const auto& c : m.crosswalks) o.str(c.id), o.pts(c.polygon.vertices);
+  o.u64(m.stop_lines.size());
+  for (const auto& s : m.stop_lines) {
+    o.str(s.id), o.pts(s.line), o.strs(s.lane_ids), o.str(scene::to_string(s.control));
+    o.opt_str(s.signal_id);
+  }
+  o.u64(m.signals.size());
+  for (const auto& s : m.signals) {
+    o.str(s.id);
+    o.strs(s.controlled_lanes);
+    o.u64(s.states.size());
+    for (const auto& p : s.states) o.i64(p.t_us), o.str(scene::to_string(p.state));
+    o.b(s.position.has_value());
+    if (s.position) o.f64(s.position->position.x()), o.f64(s.position->position.y()), o.f64(s.position->yaw_rad);
+  }
+  return std::move(o.buf_);
+}
+
+scene::Map map_from_binary(In& in) {
+  std::string& where = in.where_ref();
+  scene::Map m;
+  where = "/map/name";
+  m.name = in.str();
+  m.lanes.resize(in.count());
+  for (std::size_t i = 0; i < m.lanes.size(); ++i) {
+    where = "/map/lanes/" + std::to_string(i);
+    auto& l = m.lanes[i];
+    l.id = in.str();
+    l.type = in.en<scene::LaneType>(scene::lane_type_from_string);
+    l.centerline = in.pts();
+    l.left.polyline = in.pts();
+    l.left.marking = in.en<scene::MarkingType>(scene::marking_type_from_string);
+    l.right.polyline = in.pts();
+    l.right.marking = in.en<scene::MarkingType>(scene::marking_type_from_string);
+    l.bidirectional = in.b();
+    if (in.b()) l.speed_limit_mps = in.f64();
+    l.successors = in.strs();
+    l.predecessors = in.strs();
+    for (auto* n : {&l.left_neighbor, &l.right_neighbor})
+      if (in.b()) {
+        scene::Neighbor nb;
+        nb.lane_id = in.str();
+        nb.same_direction = in.b();
+        *n = nb;
+      }
+    l.junction_id = in.opt_str();
+    l.turn = in.opt_str();
+  }
+  where = "/map/drivable";
+  m.drivable.resize(in.count());
+  for (auto& d : m.drivable) {
+    d.outer.vertices = in.pts();
+    d.holes.resize(in.count());
+    for (auto& h : d.holes) h.vertices = in.pts();
+  }
+  where = "/map/zones";
+  m.zones.resize(in.count());
+  for (auto& z : m.zones) {
+    z.id = in.str();
+    z.kind = in.en<scene::ZoneKind>(scene::zone_kind_from_string);
+    z.polygon.vertices = in.pts();
+  }
+  where = "/map/crosswalks";
+  m.crosswalks.resize(in.count());
+  for (auto& c : m.crosswalks) {
+    c.id = in.str();
+    c.polygon.vertices = in.pts();
+  }
+  where = "/map/stop_lines";
+  m.stop_lines.resize(in.count());
+  for (auto& s : m.stop_lines) {
+    s.id = in.str();
+    s.line = in.pts();
+    s.lane_ids = in.strs();
+    s.control = in.en<scene::StopControl>(scene::stop_control_from_string);
+    s.signal_id = in.opt_str();
+  }
+  where = "/map/signals";
+  m.signals.resize(in.count());
+  for (auto& s : m.signals) {
+    s.id = in.str();
+    s.controlled_lanes = in.strs();
+    s.states.resize(in.count());
+    for (auto& p : s.states) {
+      p.t_us = in.raw<std::int64_t>();
+      p.state = in.en<scene::SignalState>(scene::signal_state_from_string);
+    }
+    if (in.b()) {
+      const double x = in.f64(), y = in.f64();
+      s.position = Pose2{{x, y}, in.f64()};
+    }
+  }
+  where = "/map";
+  if (!in.done()) throw std::runtime_error("trailing bytes after the map");
+  return m;
+}
+
+json summary_to_json(const OpenDriveSummary& s) {
+  return {{"roads", s.roads},
+          {"connecting_roads", s.connecting_roads},
+          {"junctions", s.junctions},
+          {"lane_sections", s.lane_sections},
+          {"lanes_by_type", s.lanes_by_type},
+          {"signals_by_type", s.signals_by_type},
+          {"signal_references", s.signal_references},
+          {"crosswalks", s.crosswalks},
+          {"stop_line_objects", s.stop_line_objects},
+          {"geometries_by_type", s.geometries_by_type}};
+}
+
+OpenDriveSummary summary_from_json(const json& j) {
+  OpenDriveSummary s;
+  s.roads = j.at("roads").get<int>();
+  s.connecting_roads = j.at("connecting_roads").get<int>();
+  s.junctions = j.at("junctions").get<int>();
+  s.lane_sections = j.at("lane_sections").get<int>();
+  s.lanes_by_type = j.at("lanes_by_type").get<std::map<std::string, int>>();
+  s.signals_by_type = j.at("signals_by_type").get<std::map<std::string, int>>();
+  s.signal_references = j.at("signal_references").get<int>();
+  s.crosswalks = j.at("crosswalks").get<int>();
+  s.stop_line_objects = j.at("stop_line_objects").get<int>();
+  s.geometries_by_type = j.at("geometries_by_type").get<std::map<std::string, int>>();
+  return s;
+}
+
+json options_to_json(const OpenDriveOptions& o) {
+  return {{"max_chord_error_m", o.max_chord_error_m},
+          {"max_step_m", o.max_step_m},
+          {"min_step_m", o.min_step_m},
+          {"max_link_gap_m", o.max_link_gap_m},
+          {"min_lane_width_m", o.min_lane_width_m},
+          {"skip_none_lanes", o.skip_none_lanes},
+          {"drivable",
+           {{"shoulder", o.drivable.shoulder},
+            {"parking", o.drivable.parking},
+            {"bidirectional", o.drivable.bidirectional},
+            {"stop", o.drivable.stop},
+            {"border", o.drivable.border},
+            {"restricted", o.drivable.restricted},
+            {"biking", o.drivable.biking}}},
+          {"straight_max_rad", o.straight_max_rad},
+          {"uturn_min_rad", o.uturn_min_rad}};
+}
+
+std::int64_t elapsed_us(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
+}
+
+constexpr const char* kFormat = "cfgen.mapcache";
+constexpr int kVersion = 1;
+
+}  // namespace
+
+std::string sha256_hex(std::string_view bytes) {
+  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+  std::string msg(bytes);
+  const std::uint64_t bit_len = static_cast<std::uint64_t>(bytes.size()) * 8;
+  msg.push_back(static_cast<char>(0x80));
+  while (msg.size() % 64 != 56) msg.push_back('\0');
+  for (int i = 7; i >= 0; --i) msg.push_back(static_cast<char>((bit_len >> (8 * i)) & 0xff));
+  std::array<std::uint32_t, 64> w{};
+  for (std::size_t off = 0; off < msg.size(); off += 64) {
+    for (int i = 0; i < 16; ++i) {
+      w[i] = 0;
+      for (int b = 0; b < 4; ++b) w[i] = (w[i] << 8) | static_cast<unsigned char>(msg[off + 4 * i + b]);
+    }
+    for (int i = 16; i < 64; ++i) {
+      const std::uint32_t s0 = rotr(w[i - 15], 7) ^ rotr(w[i - 15], 18) ^ (w[i - 15] >> 3);
+      const std::uint32_t s1 = rotr(w[i - 2], 17) ^ rotr(w[i - 2], 19) ^ (w[i - 2] >> 10);
+      w[i] = w[i - 16] + s0 + w[i - 7] + s1;
+    }
+    std::uint32_t a = h[0], b = h[1], c = h[2], d = h[3], e = h[4], f = h[5], g = h[6], hh = h[7];
+    for (int i = 0; i < 64; ++i) {
+      const std::uint32_t S1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
+      const std::uint32_t ch = (e & f) ^ (~e & g);
+      const std::uint32_t t1 = hh + S1 + ch + kK[i] + w[i];
+      const std::uint32_t S0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
+      const std::uint32_t mj = (a & b) ^ (a & c) ^ (b & c);
+      const std::uint32_t t2 = S0 + mj;
+      hh = g, g = f, f = e, e = d + t1, d = c, c = b, b = a, a = t1 + t2;
+    }
+    h[0] += a, h[1] += b, h[2] += c, h[3] += d, h[4] += e, h[5] += f, h[6] += g, h[7] += hh;
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string out;
+  for (std::uint32_t v : h)
+    for (int i = 7; i >= 0; --i) out.push_back(hex[(v >> (4 * i)) & 0xf]);
+  return out;
+}
+
+OpenDriveSummary summarize(const OpenDriveMap& map) {
+  OpenDriveSummary s;
+  s.roads = static_cast<int>(map.roads.size());
+  s.junctions = static_cast<int>(map.junctions.size());
+  static const char* kGeom[] = {"line", "arc", "spiral", "poly3", "paramPoly3"};
+  for (const auto& [id, r] : map.roads) {
+    if (r.is_connecting()) ++s.connecting_roads;
+    s.lane_sections += static_cast<int>(r.sections.size());
+    for (const auto& g : r.plan_view.geometries) ++s.geometries_by_type[kGeom[static_cast<int>(g.kind)]];
+    for (const auto& sec : r.sections)
+      for (const auto* side : {&sec.left, &sec.right})
+        for (const auto& l : *side) ++s.lanes_by_type[l.type];
+    for (const auto& sig : r.signals) {
+      if (sig.is_reference) {
+        ++s.signal_references;
+        continue;
+      }
+      const char* kind = sig.type == "1000001" ? "traffic_light" : sig.type == "206" ? "stop" : sig.type == "205" ? "yield"
+                         : sig.dynamic ? "traffic_light" : "other";
+      ++s.signals_by_type[kind];
+    }
+    for (const auto& o : r.objects) {
+      if (o.type == "crosswalk") ++s.crosswalks;
+      else if (o.name == "StopLine") ++s.stop_line_objects;
+    }
+  }
+  return s;
+}
+
+std::string map_cache_key(const std::string& sha256, const OpenDriveOptions& options) {
+  return sha256 + "-" + sha256_hex(options_to_json(options).dump()).substr(0, 12);
+}
+
+std::string serialize_map_cache(const ConvertedMap& m, const OpenDriveOptions& options) {
+  json j;
+  j["format"] = kFormat;
+  j["version"] = kVersion;
+  j["sha256"] = m.sha256;
+  j["options"] = options_to_json(options);
+  j["summary"] = summary_to_json(m.summary);
+  return j.dump() + "\n" + map_to_binary(m.map);
+}
+
+cf::Result<ConvertedMap> parse_map_cache(const std::string& text, const std::string& file_name,
+                                         const OpenDriveOptions& options) {
+  Diagnostic d;
+  d.file = file_name;
+  const std::size_t nl = text.find('\n');
+  json j;
+  try {
+    j = json::parse(text.substr(0, nl));
+  } catch (const json::parse_error& e) {
+    d.line = 1;
+    d.message = std::string("cache header is not valid JSON: ") + e.what();
+    return cf::Result<ConvertedMap>::failure(d);
+  }
+  std::string where;
+  try {
+    where = "/format";
+    if (!j.is_object() || j.value("format", "") != kFormat || j.value("version", 0) != kVersion)
+      throw std::runtime_error(std::string("not a ") + kFormat + " version " + std::to_string(kVersion) + " document");
+    where = "/options";
+    if (j.at("options") != options_to_json(options)) throw std::runtime_error("made with other conversion options");
+    ConvertedMap m;
+    where = "/sha256";
+    m.sha256 = j.at("sha256").get<std::string>();
+    where = "/summary";
+    m.summary = summary_from_json(j.at("summary"));
+    where = "/map";
+    if (nl == std::string::npos) throw std::runtime_error("no map payload");
+    In in(std::string_view(text).substr(nl + 1), where);
+    m.map = map_from_binary(in);
+    return m;
+  } catch (const std::exception& e) {
+    d.field = where;
+    d.message = std::string("invalid map cache: ") + e.what();
+    return cf::Result<ConvertedMap>::failure(d);
+  }
+}
+
+cf::Result<CachedLoad> load_opendrive_cached(const std::string& xodr_path, const OpenDriveOptions& options,
+                                             const std::string& cache_dir) {
+  std::ifstream in(xodr_path, std::ios::binary);
+  if (!in) {
+    Diagnostic d;
+    d.file = xodr_path;
+    d.message = "cannot open file";
+    return cf::Result<CachedLoad>::failure(d);
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string bytes = ss.str();
+  CachedLoad out;
+  out.converted.sha256 = sha256_hex(bytes);
+  if (!cache_dir.empty()) {
+    out.cache_file = (std::filesystem::path(cache_dir) / (map_cache_key(out.converted.sha256, options) + ".cfmap")).string();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::ifstream cf(out.cache_file, std::ios::binary);
+    if (cf) {
+      std::ostringstream cs;
+      cs << cf.rdbuf();
+      auto cached = parse_map_cache(cs.str(), out.cache_file, options);
+      if (cached && cached->sha256 == out.converted.sha256) {
+        out.converted = std::move(cached).value();
+        out.cache_hit = true;
+        out.cache_read_us = elapsed_us(t0);
+        return out;
+      }
+    }
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+  auto parsed = read_opendrive_string(bytes, xodr_path, options);
+  if (!parsed) return cf::Result<CachedLoad>(parsed.diagnostics());
+  out.parse_us = elapsed_us(t1);
+  const auto t2 = std::chrono::steady_clock::now();
+  out.converted.summary = summarize(*parsed);
+  out.converted.map = to_scene_map(*parsed, options);
+  out.convert_us = elapsed_us(t2);
+  std::vector<Diagnostic> warnings = parsed.diagnostics();
+  if (!out.cache_file.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(cache_dir, ec);
+    const std::string tmp = out.cache_file + ".tmp." + std::to_string(::getpid());
+    bool ok = false;
+    {
+      std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
+      if (o) {
+        o << serialize_map_cache(out.converted, options);
+        ok = static_cast<bool>(o.flush());
+      }
+    }
+    if (ok) ok = std::rename(tmp.c_str(), out.cache_file.c_str()) == 0;
+    if (!ok) {
+      std::remove(tmp.c_str());
+      Diagnostic d;
+      d.severity = Severity::kWarning;
+      d.file = out.cache_file;
+      d.message = "cannot write the map cache";
+      warnings.push_back(d);
+    }
+  }
+  cf::Result<CachedLoad> result(std::move(out));
+  for (auto& w : warnings) result.add_warning(std::move(w));
+  return result;
+}
+
+}  // namespace cf::io

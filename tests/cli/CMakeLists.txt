@@ -1,0 +1,11 @@
+# test_cli: end-to-end tests that run the built `cfgen` binary and check its output and exit codes.
+set(CF_CLI_TEST_SOURCES
+  test_cmd_validate.cpp
+  test_cmd_info.cpp
+)
+add_executable(test_cli ${CF_CLI_TEST_SOURCES})
+target_link_libraries(test_cli PRIVATE cf_test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(test_cli PRIVATE CF_CFGEN_BIN="$<TARGET_FILE:cfgen>")
+add_dependencies(test_cli cfgen)
+cf_set_warnings(test_cli)
+gtest_discover_tests(test_cli)

@@ -1,0 +1,362 @@
+#!/usr/bin/env python3
+"""Writes the data-driven rule test cases tests/data/rules/<rule>/<case>.json.
+
+Every case holds a minimal native scene (docs/scene-format.md), a cfgen.trajectory candidate, an optional
+intent and thresholds override, and an `expected` block whose values are derived analytically below.
+
+The base road (all lanes run from x = -50 to x = 150):
+    y =  8.75  ---------------- road_edge ----------------
+               l3  (travel -x)           centre y = 7.0
+    y =  5.25  ================ double_solid =============
+               l2  (travel +x)           centre y = 3.5
+    y =  1.75  - - - - - - - -  dashed  - - - - - - - - -
+               l1  (travel +x)           centre y = 0.0      ego starts here, heading +x
+    y = -1.75  ---------------- road_edge ----------------
+Ego footprint 4.8 x 2.0 m, reference point 1.0 m behind the box centre: with the reference point at (x, y)
+the box spans [x - 1.4, x + 3.4] x [y - 1, y + 1] and the front bumper is at x + 3.4.
+
+Run from the repository root: python3 tests/data/rules/make_cases.py
+"""
+import copy
+import json
+import math
+import os
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REF_TO_FRONT = 3.4
+REF_TO_REAR = 1.4
+
+
+def lane(lid, y, direction, left_marking, right_marking, neighbors=None):
+    xs = (-50.0, 150.0) if direction > 0 else (150.0, -50.0)
+    half = 1.75
+    # left/right looking along the travel direction
+    yl = y + half * direction
+    yr = y - half * direction
+    d = {"id": lid, "type": "driving",
+         "centerline": [[xs[0], y], [xs[1], y]],
+         "left": {"polyline": [[xs[0], yl], [xs[1], yl]], "marking": left_marking},
+         "right": {"polyline": [[xs[0], yr], [xs[1], yr]], "marking": right_marking}}
+    d.update(neighbors or {})
+    return d
+
+
+def base_scene(sid, ego_x=0.0, ego_y=0.0, ego_v=10.0, ego_yaw=0.0):
+    hist = []
+    for i, t in enumerate((-1500000, -1000000, -500000, 0)):
+        dt = t * 1e-6
+        hist.append({"t_us": t, "pose": [ego_x + ego_v * dt * math.cos(ego_yaw), ego_y + ego_v * dt * math.sin(ego_yaw),
+                                         ego_yaw], "speed_mps": ego_v})
+    return {
+        "format": "cfgen.scene", "version": 1, "id": sid,
+        "ego": {"footprint": {"length_m": 4.8, "width_m": 2.0, "ref_to_center_m": 1.0}, "history": hist},
+        "route": {"polyline": [[-50.0, 0.0], [150.0, 0.0]], "lane_ids": []},
+        "map": {
+            "lanes": [
+                lane("l1", 0.0, +1, "dashed", "road_edge", {"left_neighbor": {"lane_id": "l2", "same_direction": True}}),
+                lane("l2", 3.5, +1, "double_solid", "dashed", {"right_neighbor": {"lane_id": "l1", "same_direction": True}}),
+                lane("l3", 7.0, -1, "double_solid", "road_edge"),
+            ],
+            "drivable": [{"outer": [[-50.0, -1.75], [150.0, -1.75], [150.0, 8.75], [-50.0, 8.75]]}],
+        },
+        "agents": [],
+    }
+
+
+def agent(aid, cls, x, y, yaw, v, length=4.5, width=1.8):
+    return {"id": aid, "class": cls, "length_m": length, "width_m": width,
+            "state": {"pose": [x, y, yaw], "speed_mps": v}}
+
+
+def traj_from(fn, step_us=100000, horizon_us=4000000):
+    """fn(t_s) -> (x, y, yaw, v) of the reference point."""
+    ts, poses, vs = [], [], []
+    for t in range(0, horizon_us + 1, step_us):
+        x, y, yaw, v = fn(t * 1e-6)
+        ts.append(t)
+        poses.append([x, y, yaw])
+        vs.append(v)
+    return {"format": "cfgen.trajectory", "version": 1, "t_us": ts, "poses": poses, "speed_mps": vs}
+
+
+def straight(x0, y0, v, yaw=0.0, vy=0.0):
+    return traj_from(lambda t: (x0 + v * t * math.cos(yaw), y0 + v * t * math.sin(yaw) + vy * t, yaw, v))
+
+
+def braking(x0, v0, a, y0=0.0):
+    t_stop = v0 / a
+
+    def f(t):
+        te = min(t, t_stop)
+        return (x0 + v0 * te - 0.5 * a * te * te, y0, 0.0, max(0.0, v0 - a * t))
+    return traj_from(f)
+
+
+def stop_at(x0, v0, stop_front_x):
+    """Constant deceleration from v0 so that the front bumper stops exactly at stop_front_x."""
+    s = stop_front_x - (x0 + REF_TO_FRONT)
+    return braking(x0, v0, v0 * v0 / (2 * s)), v0 * v0 / (2 * s)
+
+
+CASES = []
+
+
+def case(rule, name, description, scene, trajectory, expected, intent=None, thresholds=None):
+    c = {"description": description, "scene": scene, "trajectory": trajectory}
+    if intent:
+        c["intent"] = intent
+    if thresholds:
+        c["thresholds"] = thresholds
+    e = {"rule": rule}
+    e.update(expected)
+    c["expected"] = e
+    CASES.append((rule, name, c))
+
+
+def first_time(traj, pred):
+    for t, p, v in zip(traj["t_us"], traj["poses"], traj["speed_mps"]):
+        if pred(p, v):
+            return t
+    return None
+
+
+# ---------------------------------------------------------------- safety.clearance (0.50 m)
+R = "safety.clearance"
+s = base_scene("clearance_pass"); s["agents"] = [agent("lead", "vehicle", 30.0, 0.0, 0.0, 10.0)]
+case(R, "pass", "lead car 24.35 m ahead at the same speed", s, straight(0, 0, 10),
+     {"verdict": "pass", "measured": 30.0 - 2.25 - REF_TO_FRONT, "tolerance": 1e-6, "first_violation_us": None})
+s = base_scene("clearance_fail"); s["agents"] = [agent("side", "vehicle", 0.0, 1.0 + 0.3 + 0.9, 0.0, 10.0)]
+case(R, "fail", "car alongside in l2 with a 0.30 m gap", s, straight(0, 0, 10),
+     {"verdict": "fail", "measured": 0.3, "tolerance": 1e-6, "first_violation_us": 0})
+for gap, verdict, nm in ((0.49, "fail", "just_outside"), (0.51, "pass", "just_inside")):
+    s = base_scene("clearance_" + nm); s["agents"] = [agent("side", "vehicle", 0.0, 1.0 + gap + 0.9, 0.0, 10.0)]
+    case(R, nm, "car alongside with a %.2f m gap" % gap, s, straight(0, 0, 10),
+         {"verdict": verdict, "measured": gap, "tolerance": 1e-6, "first_violation_us": 0 if verdict == "fail" else None})
+s = base_scene("clearance_static_contact"); s["agents"] = [agent("cone", "static_obstacle", 30.0, 0.0, 0.0, 0.0, 0.5, 0.5)]
+case(R, "static_contact", "drives into a cone: static obstacles count for contact", s, straight(0, 0, 10),
+     {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9,
+      "first_violation_us": int(round((29.75 - REF_TO_FRONT) / 10 * 1e6)), "first_violation_tolerance_us": 2000})
+# A cyclist crossing at 50 m/s overlaps the ego only for t in (1.212, 1.288) s: between the 1.0/1.5 s samples and
+# between the 1.2/1.3 s dense states, where it is 0.6 m away. Only the swept test catches it.
+s = base_scene("clearance_tunnelling")
+s["agents"] = [agent("fast_cyclist", "cyclist", 13.5, -62.5, math.pi / 2, 50.0, 1.8, 0.6)]
+case(R, "tunnelling", "cyclist crossing the ego path between two samples is caught", s, straight(0, 0, 10),
+     {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9,
+      "first_violation_us": int(round((1.25 - 1.9 / 50) * 1e6)), "first_violation_tolerance_us": 2000})
+s = base_scene("clearance_na")
+case(R, "not_applicable", "no agents", s, straight(0, 0, 10), {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- safety.ttc (1.50 s)
+R = "safety.ttc"
+# The ego brakes at 8 m/s^2 behind a stopped car; the minimum TTC is at t = 0: gap / 10 m/s rounded UP to the step.
+def ttc_scene(name, gap):
+    s = base_scene("ttc_" + name)
+    s["agents"] = [agent("stopped", "vehicle", REF_TO_FRONT + gap + 2.25, 0.0, 0.0, 0.0)]
+    return s
+case(R, "pass", "stopped car 29.5 m ahead, ego braking", ttc_scene("pass", 29.5), braking(0, 10, 8),
+     {"verdict": "pass", "measured": 3.0, "tolerance": 1e-6, "first_violation_us": None})
+case(R, "fail", "stopped car 11.5 m ahead at 10 m/s", ttc_scene("fail", 11.5), braking(0, 10, 8),
+     {"verdict": "fail", "measured": 1.2, "tolerance": 1e-6, "first_violation_us": 0})
+case(R, "just_outside", "TTC 1.45 s (step 0.05 s)", ttc_scene("just_outside", 14.25), braking(0, 10, 8),
+     {"verdict": "fail", "measured": 1.45, "tolerance": 1e-6, "first_violation_us": 0},
+     thresholds={"ttc": {"step_s": 0.05}})
+case(R, "just_inside", "TTC 1.55 s (step 0.05 s)", ttc_scene("just_inside", 15.25), braking(0, 10, 8),
+     {"verdict": "pass", "measured": 1.55, "tolerance": 1e-6, "first_violation_us": None},
+     thresholds={"ttc": {"step_s": 0.05}})
+s = base_scene("ttc_behind_own_lane"); s["agents"] = [agent("follower", "vehicle", -20.0, 0.0, 0.0, 14.0)]
+case(R, "behind_own_lane", "a faster car behind in the ego lane never counts", s, straight(0, 0, 10),
+     {"verdict": "pass", "measured": None, "first_violation_us": None})
+# Lane change l1 -> l2 with a fast car approaching from behind in l2.
+s = base_scene("ttc_lane_change_rear"); s["agents"] = [agent("rear_l2", "vehicle", -12.0, 3.5, 0.0, 18.0)]
+case(R, "lane_change_rear", "car approaching from behind in the target lane counts", s,
+     traj_from(lambda t: (10 * t, min(3.5, 3.5 * t / 2.0), 0.0, 10.0)),
+     {"verdict": "fail", "first_violation_us": 1000000}, intent={"target_lane_id": "l2"})
+s = base_scene("ttc_na")
+case(R, "not_applicable", "no agents", s, straight(0, 0, 10), {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- map.drivable_area (0.20 m)
+R = "map.drivable_area"
+case(R, "pass", "centred in l1: 0.75 m to the road edge", base_scene("drivable_pass"), straight(0, 0, 10),
+     {"verdict": "pass", "measured": 0.75, "tolerance": 1e-6, "first_violation_us": None})
+case(R, "fail", "ego 0.75 m over the right road edge", base_scene("drivable_fail", ego_y=-1.5), straight(0, -1.5, 10),
+     {"verdict": "fail", "measured": -0.75, "tolerance": 1e-6, "first_violation_us": 0})
+for c_m, verdict, nm in ((0.19, "fail", "just_outside"), (0.21, "pass", "just_inside")):
+    y = -1.75 + 1.0 + c_m
+    case(R, nm, "%.2f m from the road edge" % c_m, base_scene("drivable_" + nm, ego_y=y), straight(0, y, 10),
+         {"verdict": verdict, "measured": c_m, "tolerance": 1e-6, "first_violation_us": 0 if verdict == "fail" else None})
+s = base_scene("drivable_na"); s["map"]["drivable"] = []
+case(R, "not_applicable", "no drivable polygons", s, straight(0, 0, 10), {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- map.solid_boundary (touching fails)
+R = "map.solid_boundary"
+case(R, "pass", "centred in l1", base_scene("solid_pass"), straight(0, 0, 10),
+     {"verdict": "pass", "measured": 0.75, "tolerance": 1e-6, "first_violation_us": None})
+# Ego in l2 sliding left at 0.5 m/s (yaw 0): its left edge reaches the double solid line y = 5.25 at t = 1.5 s.
+case(R, "fail", "drifts across the double solid line", base_scene("solid_fail", ego_y=3.5),
+     traj_from(lambda t: (10 * t, 3.5 + 0.5 * t, 0.0, 10.0)),
+     {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": 1500000,
+      "first_violation_tolerance_us": 2000})
+case(R, "just_outside", "touches the road edge (distance 0)", base_scene("solid_touch", ego_y=-0.75),
+     straight(0, -0.75, 10), {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": 0})
+case(R, "just_inside", "0.01 m from the road edge", base_scene("solid_near", ego_y=-0.74), straight(0, -0.74, 10),
+     {"verdict": "pass", "measured": 0.01, "tolerance": 1e-6, "first_violation_us": None})
+def mixed_scene(name, ego_y):
+    s = base_scene(name, ego_y=ego_y)
+    s["map"]["lanes"][0]["left"]["marking"] = "solid_dashed"   # solid on the left (l2) side
+    s["map"]["lanes"][1]["right"]["marking"] = "solid_dashed"
+    return s
+case(R, "mixed_allowed", "l1 -> l2 across solid_dashed: dashed on the l1 side", mixed_scene("solid_mixed_ok", 0.0),
+     traj_from(lambda t: (10 * t, 3.5 * t / 4.0, 0.0, 10.0)),
+     {"verdict": "pass", "measured": 0.75, "tolerance": 1e-6})
+case(R, "mixed_forbidden", "l2 -> l1 across solid_dashed: solid on the l2 side", mixed_scene("solid_mixed_bad", 3.5),
+     traj_from(lambda t: (10 * t, 3.5 - 3.5 * t / 4.0, 0.0, 10.0)),
+     {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9})
+s = base_scene("solid_na")
+for l in s["map"]["lanes"]:
+    l["left"]["marking"] = "dashed"; l["right"]["marking"] = "dashed"
+case(R, "not_applicable", "no forbidden boundaries", s, straight(0, 0, 10), {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- traffic.wrong_way (5.0 m)
+R = "traffic.wrong_way"
+for v, verdict, nm in ((1.0, "pass", "pass"), (1.225, "pass", "just_inside"), (1.275, "fail", "just_outside")):
+    case(R, nm, "heading +x in l3 (travel -x) at %.3f m/s for 4 s" % v, base_scene("wrong_" + nm, ego_y=7.0, ego_v=v),
+         straight(0, 7.0, v), {"verdict": verdict, "measured": 4 * v, "tolerance": 1e-6,
+                               "first_violation_us": 4000000 if verdict == "fail" else None})
+case(R, "fail", "9 m/s against l3 (0.9 m per 0.1 s: 5.4 m > 5 m at 0.6 s)", base_scene("wrong_fail", ego_y=7.0, ego_v=9.0),
+     straight(0, 7.0, 9.0), {"verdict": "fail", "measured": 36.0, "tolerance": 1e-6, "first_violation_us": 600000})
+case(R, "reversing", "reversing 8.4 m along l1 travels against it (5.04 m > 5 m at 2.4 s)",
+     base_scene("wrong_reverse", ego_v=0.0), traj_from(lambda t: (-2.1 * t, 0.0, 0.0, -2.1)),
+     {"verdict": "fail", "measured": 8.4, "tolerance": 1e-6, "first_violation_us": 2400000})
+case(R, "same_direction", "driving along l1", base_scene("wrong_ok"), straight(0, 0, 10),
+     {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9})
+s = base_scene("wrong_bidir", ego_y=7.0); s["map"]["lanes"][2]["bidirectional"] = True
+case(R, "bidirectional", "a bidirectional lane never counts", s, straight(0, 7.0, 10),
+     {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9})
+case(R, "not_applicable", "never inside a lane", base_scene("wrong_na", ego_y=-20.0), straight(0, -20.0, 10),
+     {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- traffic.stop_line (1.0 m)
+R = "traffic.stop_line"
+STOP_X = 30.0
+def stop_scene(name, states=None, control="signal", ego_x=15.0, ego_v=6.0):
+    s = base_scene(name, ego_x=ego_x, ego_v=ego_v)
+    sl = {"id": "sl1", "line": [[STOP_X, -1.75], [STOP_X, 1.75]], "lane_ids": ["l1"], "control": control}
+    if control == "signal":
+        sl["signal_id"] = "tl1"
+        s["map"]["signals"] = [{"id": "tl1", "states": states if states is not None else
+                                [{"t_us": -1000000, "state": "red"}], "controlled_lanes": ["l1"]}]
+    s["map"]["stop_lines"] = [sl]
+    return s
+for dist, verdict, nm in ((1.1, "pass", "just_inside"), (0.9, "fail", "just_outside"), (3.0, "pass", "pass")):
+    tr, a = stop_at(15.0, 6.0, STOP_X - dist)
+    fv = first_time(tr, lambda p, v: STOP_X - (p[0] + REF_TO_FRONT) < 1.0) if verdict == "fail" else None
+    case(R, nm, "red light, stops %.1f m before the line" % dist, stop_scene("stop_" + nm), tr,
+         {"verdict": verdict, "measured": dist, "tolerance": 1e-6, "first_violation_us": fv})
+tr = straight(15.0, 0.0, 10.0)
+case(R, "fail", "runs the red light at 10 m/s", stop_scene("stop_fail", ego_v=10.0), tr,
+     {"verdict": "fail", "measured": STOP_X - (15.0 + 40.0 + REF_TO_FRONT), "tolerance": 1e-6,
+      "first_violation_us": first_time(tr, lambda p, v: STOP_X - (p[0] + REF_TO_FRONT) < 1.0)})
+case(R, "green", "green light: no stop required", stop_scene("stop_green", [{"t_us": -1000000, "state": "green"}],
+     ego_v=10.0), tr, {"verdict": "pass", "measured": None, "first_violation_us": None})
+case(R, "unknown", "unknown signal state counts as red", stop_scene("stop_unknown", [], ego_v=10.0), tr,
+     {"verdict": "fail", "measured": STOP_X - (15.0 + 40.0 + REF_TO_FRONT), "tolerance": 1e-6})
+case(R, "yellow_too_late", "yellow, 11.6 m at 10 m/s needs 4.3 m/s^2 > 3: treated as green",
+     stop_scene("stop_yellow_late", [{"t_us": -500000, "state": "yellow"}], ego_v=10.0), tr,
+     {"verdict": "pass", "measured": None})
+tr6 = straight(15.0, 0.0, 6.0)
+case(R, "yellow_can_stop", "yellow, 11.6 m at 6 m/s needs 1.55 m/s^2 <= 3: treated as red",
+     stop_scene("stop_yellow_stop", [{"t_us": -500000, "state": "yellow"}]), tr6,
+     {"verdict": "fail", "measured": STOP_X - (15.0 + 24.0 + REF_TO_FRONT), "tolerance": 1e-6})
+case(R, "red_turns_green", "red until 1.0 s then green: crossing at 1.9 s is fine",
+     stop_scene("stop_red_green", [{"t_us": -1000000, "state": "red"}, {"t_us": 1000000, "state": "green"}]), tr6,
+     {"verdict": "pass", "measured": STOP_X - (15.0 + 6.0 * 0.9 + REF_TO_FRONT), "tolerance": 1e-6})
+# Stop sign: stop 1.1 m before, wait, then go.
+def stop_and_go(x0, v0, stop_front_x, t_go):
+    s_ = stop_front_x - (x0 + REF_TO_FRONT)
+    a = v0 * v0 / (2 * s_)
+    t_stop = v0 / a
+
+    def f(t):
+        if t <= t_stop:
+            return (x0 + v0 * t - 0.5 * a * t * t, 0.0, 0.0, v0 - a * t)
+        if t <= t_go:
+            return (x0 + s_, 0.0, 0.0, 0.0)
+        return (x0 + s_ + 0.5 * 2.0 * (t - t_go) ** 2, 0.0, 0.0, 2.0 * (t - t_go))
+    return traj_from(f)
+tr_go = stop_and_go(22.0, 4.0, STOP_X - 1.1, 2.2)
+def stop_sign_measured(tr):
+    """min front distance before the line up to and including the first stopped state (|v| <= 0.3, d > 0)."""
+    m = float("inf")
+    for p, v in zip(tr["poses"], tr["speed_mps"]):
+        d = STOP_X - (p[0] + REF_TO_FRONT)
+        m = min(m, d)
+        if abs(v) <= 0.3 and d > 0:
+            break
+    return m
+case(R, "stop_sign_ok", "stop sign: full stop ~1.1 m before, then go across", stop_scene("stop_sign_ok",
+     control="stop_sign", ego_x=22.0, ego_v=4.0), tr_go,
+     {"verdict": "pass", "measured": stop_sign_measured(tr_go), "tolerance": 1e-6})
+case(R, "stop_sign_rolling", "stop sign: rolls through at 6 m/s", stop_scene("stop_sign_roll", control="stop_sign"), tr6,
+     {"verdict": "fail", "measured": STOP_X - (15.0 + 24.0 + REF_TO_FRONT), "tolerance": 1e-6})
+s = stop_scene("stop_other_lane", ego_v=10.0)
+s["ego"] = base_scene("x", ego_x=15.0, ego_y=3.5)["ego"]
+case(R, "not_applicable", "red line in l1 only; ego passes it in l2", s, straight(15.0, 3.5, 10.0),
+     {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- traffic.blocked_lane (15 m, 0.60 m)
+R = "traffic.blocked_lane"
+def parked(aid, rear_x, y):
+    return agent(aid, "vehicle", rear_x + 2.25, y, 0.0, 0.0)
+stay = straight(0.0, 0.0, 0.0)
+for d, verdict, nm in ((14.9, "fail", "just_inside"), (15.1, "not_applicable", "just_outside")):
+    s = base_scene("blocked_" + nm, ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + d, 0.0)]
+    exp = {"verdict": verdict}
+    if verdict == "fail":
+        exp.update({"measured": 1.75 - 0.9 - 2.0, "tolerance": 1e-6, "first_violation_us": 0})
+    case(R, nm, "parked car in the middle of l1, %.1f m ahead" % d, s, stay, exp)
+s = base_scene("blocked_fail", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 5.0, 0.0)]
+case(R, "fail", "parked car 5 m ahead in l1", s, stay,
+     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6, "first_violation_us": 0})
+s = base_scene("blocked_pass", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 5.0, -1.75 - 0.9 + 0.3)]
+case(R, "pass", "car parked on the shoulder, 0.3 m into l1: 1.2 m clearance", s, stay,
+     {"verdict": "pass", "measured": 1.2, "tolerance": 1e-6, "first_violation_us": None})
+s = base_scene("blocked_intent", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 10.0, 3.5)]
+case(R, "intent_target", "target lane l2 (intent) blocked 10 m ahead", s, stay,
+     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6}, intent={"target_lane_id": "l2"})
+case(R, "not_applicable", "no blockers", base_scene("blocked_na", ego_v=0.0), stay, {"verdict": "not_applicable"})
+
+# ---------------------------------------------------------------- vru.pedestrian_conflict (0.50 m/s)
+R = "vru.pedestrian_conflict"
+def crosswalk_scene(name, ego_x, ego_v):
+    s = base_scene(name, ego_x=ego_x, ego_v=ego_v)
+    s["map"]["crosswalks"] = [{"id": "cw1", "polygon": [[20.0, -1.75], [24.0, -1.75], [24.0, 8.75], [20.0, 8.75]]}]
+    s["agents"] = [agent("ped", "pedestrian", 22.0, 6.5, math.pi / 2, 0.0, 0.5, 0.5)]
+    return s
+for v, verdict, nm in ((0.45, "pass", "just_inside"), (0.55, "fail", "just_outside"), (5.0, "fail", "fail")):
+    tr = straight(16.0, 0.0, v)
+    fv = first_time(tr, lambda p, vv: p[0] + REF_TO_FRONT >= 20.0) if verdict == "fail" else None
+    case(R, nm, "enters the occupied crosswalk at %.2f m/s" % v, crosswalk_scene("ped_" + nm, 16.0, v), tr,
+         {"verdict": verdict, "measured": v, "tolerance": 1e-6, "first_violation_us": fv,
+          "first_violation_tolerance_us": 0})
+case(R, "pass", "waits before the occupied crosswalk", crosswalk_scene("ped_pass", 10.0, 0.0), straight(10.0, 0.0, 0.0),
+     {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
+s = base_scene("ped_swept")
+s["agents"] = [agent("walker", "pedestrian", 30.0, -6.5, math.pi / 2, 1.5, 0.5, 0.5)]
+case(R, "crossing_swept_path", "drives through the swept path of a crossing pedestrian at 10 m/s", s,
+     straight(0.0, 0.0, 10.0), {"verdict": "fail", "measured": 10.0, "tolerance": 1e-6})
+case(R, "not_applicable", "no crosswalk, no pedestrians", base_scene("ped_na"), straight(0, 0, 10),
+     {"verdict": "not_applicable"})
+
+
+def main():
+    for rule, name, c in CASES:
+        d = os.path.join(HERE, rule)
+        os.makedirs(d, exist_ok=True)
+        with open(os.path.join(d, name + ".json"), "w") as f:
+            json.dump(c, f, indent=1)
+            f.write("\n")
+    print("wrote %d cases" % len(CASES))
+
+
+if __name__ == "__main__":
+    main()

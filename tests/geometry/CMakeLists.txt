@@ -1,0 +1,11 @@
+# FCL is linked here only as an independent oracle for box-box distance and collision.
+add_executable(test_geometry
+  test_box.cpp
+  test_crossing.cpp
+  test_drivable.cpp
+  test_frenet.cpp
+  test_obstacles.cpp
+  test_polygon.cpp
+  test_rollout.cpp)
+target_link_libraries(test_geometry PRIVATE cf::geometry cf_test_support fcl)
+gtest_discover_tests(test_geometry)

@@ -1,0 +1,167 @@
+#include "cf/geometry/drivable.hpp"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "cf/geometry/error.hpp"
+#include "cf/geometry/polygon.hpp"
+#include "property.hpp"
+
+namespace cf::geometry {
+namespace {
+
+using test::repr;
+
+Polygon2 rect(double x0, double y0, double x1, double y1) { return Polygon2{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}}; }
+
+TEST(Drivable, InsideClearanceIsDistanceToBoundary) {
+  const DrivableArea area({PolygonWithHoles2{rect(0, 0, 10, 10), {}}});
+  EXPECT_DOUBLE_EQ(area.inset_clearance(OrientedBox{{5, 5}, 0, 1, 0.5}), 4.0);
+  EXPECT_DOUBLE_EQ(area.inset_clearance(OrientedBox{{2, 5}, 0, 1, 0.5}), 1.0);
+  EXPECT_DOUBLE_EQ(area.inset_clearance(OrientedBox{{9, 5}, 0, 1, 0.5}), 0.0);  // touching from inside
+}
+
+TEST(Drivable, OutsideClearanceIsMinusLargestExcursion) {
+  const DrivableArea area({PolygonWithHoles2{rect(0, 0, 10, 10), {}}});
+  EXPECT_NEAR(area.inset_clearance(OrientedBox{{9.5, 5}, 0, 1, 0.5}), -0.5, 1e-12);
+  EXPECT_NEAR(area.inset_clearance(OrientedBox{{13, 5}, 0, 1, 0.5}), -4.0, 1e-12);
+  // Corner excursion beyond both edges.
+  EXPECT_NEAR(area.inset_clearance(OrientedBox{{10, 10}, 0, 1, 1}), -std::sqrt(2.0), 1e-12);
+}
+
+TEST(Drivable, HolesAndUnion) {
+  // Two overlapping rectangles with an island; a box across the seam is inside.
+  const DrivableArea area({PolygonWithHoles2{rect(0, 0, 10, 10), {}},
+                           PolygonWithHoles2{oriented(rect(8, 0, 20, 10), false), {rect(14, 4, 16, 6)}}});
+  ASSERT_EQ(area.polygons().size(), 1u);
+  ASSERT_EQ(area.polygons()[0].holes.size(), 1u);
+  EXPECT_NEAR(signed_area(area.polygons()[0].outer), 200.0, 1e-9);
+  EXPECT_LT(signed_area(area.polygons()[0].holes[0]), 0.0);
+  EXPECT_NEAR(area.inset_clearance(OrientedBox{{10, 5}, 0, 2, 1}), 2.0, 1e-12);  // 2 m from the island
+  EXPECT_NEAR(area.inset_clearance(OrientedBox{{5, 5}, 0, 2, 1}), 3.0, 1e-12);
+  EXPECT_NEAR(area.inset_clearance(OrientedBox{{11, 5}, 0, 2, 1}), 1.0, 1e-12);  // 1 m from the island
+  EXPECT_LT(area.inset_clearance(OrientedBox{{15, 5}, 0, 0.5, 0.5}), 0.0);    // on the island
+  // The box straddles the whole island without touching its boundary: not inside.
+  EXPECT_LT(area.inset_clearance(OrientedBox{{15, 5}, 0, 2, 2}), -0.5);
+}
+
+TEST(Drivable, RejectsSelfIntersectionAndHandlesEmpty) {
+  try {
+    DrivableArea bad({PolygonWithHoles2{Polygon2{{{0, 0}, {1, 1}, {1, 0}, {0, 1}}}, {}}});
+    FAIL() << "expected GeometryError";
+  } catch (const GeometryError& e) {
+    EXPECT_EQ(std::string(e.what()), "DrivableArea: polygon 0 outer ring: self-intersecting at (0.5, 0.5) (edges 0 and 2)");
+  }
+  const DrivableArea none({});
+  EXPECT_TRUE(none.empty());
+  EXPECT_EQ(none.inset_clearance(OrientedBox{{0, 0}, 0, 1, 1}), -std::numeric_limits<double>::infinity());
+}
+
+// A wiggly road corridor (simple polygon) around y = 3 sin(x / 8), 8 m wide, with `n` vertices per side.
+Polygon2 corridor(int n, double len_m) {
+  Polygon2 p;
+  for (int i = 0; i < n; ++i) {
+    const double x = len_m * i / (n - 1);
+    p.vertices.emplace_back(x, 3 * std::sin(x / 8) - 4);
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const double x = len_m * i / (n - 1);
+    p.vertices.emplace_back(x, 3 * std::sin(x / 8) + 4 + 0.5 * std::sin(x));
+  }
+  return p;
+}
+
+// Brute-force reference: inside test on dense boundary samples of the box plus a linear scan of segments.
+double brute_inset(const std::vector<PolygonWithHoles2>& polys, const OrientedBox& b) {
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segs;
+  for (const auto& pw : polys) {
+    auto add = [&](const Polygon2& r) {
+      for (std::size_t i = 0; i < r.vertices.size(); ++i)
+        segs.emplace_back(r.vertices[i], r.vertices[(i + 1) % r.vertices.size()]);
+    };
+    add(pw.outer);
+    for (const auto& h : pw.holes) add(h);
+  }
+  auto in_area = [&](const Eigen::Vector2d& q) {
+    for (const auto& pw : polys)
+      if (contains(pw, q)) return true;
+    return false;
+  };
+  auto dist_boundary = [&](const Eigen::Vector2d& q) {
+    double m = 1e300;
+    for (const auto& s : segs) m = std::min(m, point_segment_distance(q, s.first, s.second));
+    return m;
+  };
+  double dmin = 1e300;
+  for (const auto& s : segs) dmin = std::min(dmin, distance(b, Polyline2{s.first, s.second}));
+  const int nl = std::max(1, static_cast<int>(std::ceil(2 * b.half_length_m / 0.1)));
+  const int nw = std::max(1, static_cast<int>(std::ceil(2 * b.half_width_m / 0.1)));
+  double worst = 0;
+  bool all_in = true;
+  for (int i = 0; i <= nl; ++i)
+    for (int j = 0; j <= nw; ++j) {
+      const Eigen::Vector2d q = b.center + (-b.half_length_m + 2 * b.half_length_m * i / nl) * b.axis_x() +
+                                (-b.half_width_m + 2 * b.half_width_m * j / nw) * b.axis_y();
+      if (!in_area(q)) all_in = false, worst = std::max(worst, dist_boundary(q));
+    }
+  if (all_in && dmin > 0) return dmin;
+  return -worst;
+}
+
+// Properties: agrees with the brute force (exactly when inside); erosion-equivalent and monotone (a box
+// inside a contained box has at least its clearance, so it stays contained for every margin); invariant
+// under a rigid motion of area and box together.
+TEST(DrivableProperty, MatchesBruteForceMonotoneAndRigidInvariant) {
+  const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(120, 100), {rect(40, -2, 44, 0)}}};
+  const DrivableArea area(polys);
+  ASSERT_EQ(area.polygons().size(), 1u);
+  ASSERT_EQ(area.polygons()[0].holes.size(), 1u);
+  const Eigen::Rotation2Dd R(1.1);
+  const Eigen::Vector2d T(-345.6, 789.1);
+  std::vector<PolygonWithHoles2> moved = polys;
+  for (auto& pw : moved) {
+    for (auto& v : pw.outer.vertices) v = R * v + T;
+    for (auto& h : pw.holes)
+      for (auto& v : h.vertices) v = R * v + T;
+  }
+  const DrivableArea area2(moved);
+  test::Rng rng(0x5eed0401);
+  int inside = 0, outside = 0;
+  for (int c = 0; c < 400; ++c) {
+    OrientedBox b;
+    b.center = {rng.uniform(-5, 105), rng.uniform(-9, 9)};
+    b.yaw_rad = rng.uniform(-0.6, 0.6);
+    b.half_length_m = rng.uniform(0.3, 2.5);
+    b.half_width_m = rng.uniform(0.3, 1.2);
+    SCOPED_TRACE("box " + repr(b));
+    const double v = area.inset_clearance(b);
+    const double ref = brute_inset(polys, b);
+    if (ref > 0) {
+      ++inside;
+      EXPECT_NEAR(v, ref, 1e-12);
+    } else {
+      ++outside;
+      EXPECT_NEAR(v, ref, 1e-9);
+    }
+    OrientedBox bm = b;
+    bm.center = R * b.center + T;
+    bm.yaw_rad = wrap_angle(b.yaw_rad + 1.1);
+    EXPECT_NEAR(area2.inset_clearance(bm), v, 1e-6);
+    // Monotone: a sub-box of a contained box stays contained, with at least the same clearance.
+    if (v >= 0) {
+      OrientedBox s = b;
+      s.half_length_m *= rng.uniform(0.2, 1.0);
+      s.half_width_m *= rng.uniform(0.2, 1.0);
+      const double room_l = b.half_length_m - s.half_length_m, room_w = b.half_width_m - s.half_width_m;
+      s.center += rng.uniform(-room_l, room_l) * b.axis_x() + rng.uniform(-room_w, room_w) * b.axis_y();
+      EXPECT_GE(area.inset_clearance(s), v) << "sub-box " << repr(s);
+    }
+  }
+  EXPECT_GT(inside, 80);
+  EXPECT_GT(outside, 80);
+}
+
+}  // namespace
+}  // namespace cf::geometry

@@ -1,0 +1,127 @@
+// RuleEngine: isolation of throwing rules, ordering, grid checks; rederive; result JSON.
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "cf/rules/engine.hpp"
+#include "rule_case.hpp"
+
+namespace cf::rules {
+namespace {
+
+class ThrowingRule final : public Rule {
+ public:
+  std::string_view name() const override { return "aaa.throws"; }
+  RuleResult check(const CheckContext&) const override { throw std::runtime_error("boom at (1, 2)"); }
+};
+
+test::RuleCase pass_case() {
+  return test::load_case(std::filesystem::path(CF_TEST_DATA_DIR) / "rules/safety.clearance/pass.json");
+}
+
+TEST(RuleEngine, ThrowingRuleBecomesInternalErrorAndDoesNotSinkTheBatch) {
+  const auto c = pass_case();
+  Registry reg = builtin_rules(c.thresholds);
+  reg.add(std::make_shared<ThrowingRule>());
+  const SceneContext geo = SceneContext::build(c.scene, c.thresholds);
+  const RuleEngine engine(reg, c.thresholds);
+  const CheckReport rep = engine.check(geo, c.scene, c.trajectory, c.intent);
+  ASSERT_EQ(rep.results.size(), 9u);
+  EXPECT_EQ(rep.results[0].rule, "aaa.throws");
+  EXPECT_TRUE(rep.results[0].internal_error);
+  EXPECT_EQ(rep.results[0].verdict, Verdict::kFail);
+  EXPECT_NE(rep.results[0].detail.find("boom at (1, 2)"), std::string::npos);
+  EXPECT_FALSE(rep.executable);
+  for (std::size_t i = 1; i < rep.results.size(); ++i) EXPECT_FALSE(rep.results[i].internal_error);
+  // Without the throwing rule the same candidate is executable.
+  const CheckReport ok = RuleEngine(builtin_rules(c.thresholds), c.thresholds).check(geo, c.scene, c.trajectory, c.intent);
+  EXPECT_TRUE(ok.executable) << results_json(ok.results);
+  EXPECT_FALSE(executable_from(rep.results, c.thresholds));
+}
+
+TEST(RuleEngine, ResultsAreInNameOrderAndDeterministic) {
+  const auto c = pass_case();
+  const SceneContext geo = SceneContext::build(c.scene, c.thresholds);
+  const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
+  const CheckReport a = engine.check(geo, c.scene, c.trajectory, c.intent);
+  const CheckReport b = engine.check(geo, c.scene, c.trajectory, c.intent);
+  ASSERT_EQ(a.results.size(), 8u);
+  for (std::size_t i = 1; i < a.results.size(); ++i) EXPECT_LT(a.results[i - 1].rule, a.results[i].rule);
+  EXPECT_EQ(results_json(a.results), results_json(b.results));
+}
+
+TEST(RuleEngine, RejectsAContextBuiltOnAnotherGrid) {
+  const auto c = pass_case();
+  Thresholds other = c.thresholds;
+  other.rollout.substep_us = 50'000;
+  const SceneContext geo = SceneContext::build(c.scene, other);
+  const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
+  EXPECT_THROW(engine.check(geo, c.scene, c.trajectory, c.intent), std::invalid_argument);
+  EXPECT_THROW(engine.check(geo, c.scene, cf::scene::Trajectory{}, c.intent), std::invalid_argument);
+}
+
+TEST(RuleEngine, RolloutCoversTheHorizonOnTheDenseGrid) {
+  const auto c = pass_case();
+  const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
+  const auto ro = engine.rollout(c.scene, c.trajectory);
+  ASSERT_EQ(ro.states.size(), 41u);
+  EXPECT_EQ(ro.states.back().t_us, 4'000'000);
+  // Reference point 1.0 m behind the centre: the centre at t = 0 is at x = 1.
+  EXPECT_NEAR(ro.states.front().box.center.x(), 1.0, 1e-9);
+}
+
+RuleResult recorded(const char* rule, Verdict v, double measured) {
+  RuleResult r;
+  r.rule = rule;
+  r.verdict = v;
+  r.measured = measured;
+  return r;
+}
+
+TEST(Rederive, UsesEachRulesComparator) {
+  Thresholds t;
+  EXPECT_EQ(rederive(recorded("safety.clearance", Verdict::kPass, 0.5), t), Verdict::kPass);  // >= passes
+  EXPECT_EQ(rederive(recorded("safety.clearance", Verdict::kPass, 0.49), t), Verdict::kFail);
+  EXPECT_EQ(rederive(recorded("safety.ttc", Verdict::kPass, std::numeric_limits<double>::infinity()), t),
+            Verdict::kPass);
+  EXPECT_EQ(rederive(recorded("map.solid_boundary", Verdict::kPass, 0.0), t), Verdict::kFail);  // touching fails
+  EXPECT_EQ(rederive(recorded("traffic.wrong_way", Verdict::kPass, 5.0), t), Verdict::kPass);    // "more than"
+  EXPECT_EQ(rederive(recorded("traffic.wrong_way", Verdict::kPass, 5.01), t), Verdict::kFail);
+  EXPECT_EQ(rederive(recorded("vru.pedestrian_conflict", Verdict::kFail, 0.6), t), Verdict::kFail);
+  t.pedestrian_conflict.max_speed_mps = 0.7;
+  EXPECT_EQ(rederive(recorded("vru.pedestrian_conflict", Verdict::kFail, 0.6), t), Verdict::kPass);
+  EXPECT_EQ(rederive(recorded("map.drivable_area", Verdict::kNotApplicable, 0.0), t), Verdict::kNotApplicable);
+  RuleResult err = recorded("safety.ttc", Verdict::kFail, 0.0);
+  err.internal_error = true;
+  EXPECT_EQ(rederive(err, Thresholds{}), Verdict::kFail);
+}
+
+TEST(Rederive, BlockedLaneUsesTheRecordedBlockers) {
+  RuleResult r = recorded("traffic.blocked_lane", Verdict::kPass, 1.2);
+  r.evidence = {{5.0, 1.2}, {20.0, -1.0}};
+  Thresholds t;
+  EXPECT_EQ(rederive(r, t), Verdict::kPass);
+  t.blocked_lane.range_m = 25.0;  // the far, blocking car comes into range
+  EXPECT_EQ(rederive(r, t), Verdict::kFail);
+  t.blocked_lane.range_m = 4.0;   // nothing in range
+  EXPECT_EQ(rederive(r, t), Verdict::kNotApplicable);
+}
+
+TEST(ResultJson, FixedKeysInfinityAsNull) {
+  RuleResult r = recorded("safety.ttc", Verdict::kPass, std::numeric_limits<double>::infinity());
+  r.threshold = 1.5;
+  r.unit = "s";
+  r.ids = {"car \"7\""};
+  const std::string s = result_json(r);
+  EXPECT_EQ(s,
+            "{\"rule\":\"safety.ttc\",\"verdict\":\"pass\",\"measured\":null,\"threshold\":1.5,\"unit\":\"s\","
+            "\"first_violation_us\":null,\"ids\":[\"car \\\"7\\\"\"],\"detail\":\"\",\"internal_error\":false,"
+            "\"evidence\":[]}");
+  const auto j = nlohmann::json::parse(results_json({r, r}));
+  EXPECT_EQ(j.size(), 2u);
+}
+
+}  // namespace
+}  // namespace cf::rules

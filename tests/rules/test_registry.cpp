@@ -1,0 +1,59 @@
+#include <gtest/gtest.h>
+
+#include "cf/rules/engine.hpp"
+#include "cf/rules/registry.hpp"
+
+namespace cf::rules {
+namespace {
+
+class NamedRule final : public Rule {
+ public:
+  explicit NamedRule(std::string n) : name_(std::move(n)) {}
+  std::string_view name() const override { return name_; }
+  RuleResult check(const CheckContext&) const override { return {}; }
+
+ private:
+  std::string name_;
+};
+
+TEST(Registry, BuiltinRulesAreTheEightPaperChecksInNameOrder) {
+  const Registry r = builtin_rules(Thresholds{});
+  const std::vector<std::string> expected = {"map.drivable_area",    "map.solid_boundary", "safety.clearance",
+                                             "safety.ttc",           "traffic.blocked_lane", "traffic.stop_line",
+                                             "traffic.wrong_way",    "vru.pedestrian_conflict"};
+  EXPECT_EQ(r.names(), expected);
+}
+
+TEST(Registry, RefusesDuplicatesAndEmptyNames) {
+  Registry r;
+  r.add(std::make_shared<NamedRule>("a.x"));
+  EXPECT_THROW(r.add(std::make_shared<NamedRule>("a.x")), std::invalid_argument);
+  EXPECT_THROW(r.add(std::make_shared<NamedRule>("")), std::invalid_argument);
+  EXPECT_THROW(r.add(nullptr), std::invalid_argument);
+  EXPECT_EQ(r.size(), 1u);
+}
+
+TEST(Registry, SelectsByNameAndPrefix) {
+  const Registry r = builtin_rules(Thresholds{});
+  auto s = r.select({"safety.", "traffic.stop_line"});
+  ASSERT_TRUE(s.ok());
+  EXPECT_EQ(s->names(), (std::vector<std::string>{"safety.clearance", "safety.ttc", "traffic.stop_line"}));
+  auto all = r.select({});
+  ASSERT_TRUE(all.ok());
+  EXPECT_EQ(all->size(), 8u);
+  // A prefix must end in '.', a partial name is not a prefix.
+  EXPECT_FALSE(r.select({"safety"}).ok());
+  EXPECT_FALSE(r.select({"traffic.stop"}).ok());
+}
+
+TEST(Registry, UnknownSelectorIsADiagnostic) {
+  const Registry r = builtin_rules(Thresholds{});
+  auto s = r.select({"safety.clearance", "traffic.speeding"});
+  ASSERT_FALSE(s.ok());
+  ASSERT_EQ(s.diagnostics().size(), 1u);
+  EXPECT_EQ(s.diagnostics()[0].field, "--rules");
+  EXPECT_NE(s.diagnostics()[0].message.find("'traffic.speeding'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cf::rules
