@@ -10,6 +10,8 @@ endif()
 
 option(CF_BUILD_TESTS "Build the test suite" ON)
 option(CF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CF_WITH_SYNTH "Build SUMO scene synthesis (cf_synth, `cfgen synth`; needs sumo + sumo-tools)" OFF)
+option(CF_WITH_EXPORT "Build training-shard exporters (cf_export, `cfgen export`/`shards`)" OFF)
 
 # Order matters: Eigen first, or fcl's exported target lacks Eigen3::Eigen.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -27,7 +29,14 @@ include(cmake/warnings.cmake)
 set(CF_VERSION "${PROJECT_VERSION}")
 
 # Modules in dependency order (see ../shared/STYLE.md section 2).
-foreach(dir libcf/base libcf/scene geometry rules scenario_io libcf/core libcf/synth libcf/export libcf/render cli)
+set(CF_MODULES libcf/base libcf/scene geometry rules scenario_io libcf/core libcf/render)
+if(CF_WITH_SYNTH)
+  list(APPEND CF_MODULES libcf/synth)
+endif()
+if(CF_WITH_EXPORT)
+  list(APPEND CF_MODULES libcf/export)
+endif()
+foreach(dir ${CF_MODULES} cli)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()

@@ -11,22 +11,25 @@ set(CF_CLI_SOURCES
   src/cmd_check.cpp
   src/cmd_map.cpp
   src/cmd_convert.cpp
-  src/cmd_export.cpp
-  src/cmd_shards.cpp
 )
-# While modules are being written concurrently, configure with the sources that exist (TEMPORARY: the
-# coordinator replaces this with the plain list at integration).
-set(_cf_cli_existing)
-foreach(src ${CF_CLI_SOURCES})
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${src}")
-    list(APPEND _cf_cli_existing ${src})
-  endif()
-endforeach()
-add_executable(cfgen ${_cf_cli_existing})
+if(TARGET cf::export)
+  list(APPEND CF_CLI_SOURCES src/cmd_export.cpp src/cmd_shards.cpp)
+endif()
+if(TARGET cf::synth)
+  list(APPEND CF_CLI_SOURCES src/cmd_synth.cpp)
+endif()
+add_executable(cfgen ${CF_CLI_SOURCES})
 target_compile_definitions(cfgen PRIVATE CF_VERSION="${CF_VERSION}")
 target_link_libraries(cfgen PRIVATE cf::io cf::scene Threads::Threads CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_link_libraries(cfgen PRIVATE cf::core)
 target_link_libraries(cfgen PRIVATE cf::rules)
 target_link_libraries(cfgen PRIVATE cf::render)  # cmd_render, cmd_audit --render
-target_link_libraries(cfgen PRIVATE cf::export)  # cmd_export, cmd_shards
+if(TARGET cf::export)
+  target_link_libraries(cfgen PRIVATE cf::export)  # cmd_export, cmd_shards
+  target_compile_definitions(cfgen PRIVATE CF_HAVE_EXPORT=1)
+endif()
+if(TARGET cf::synth)
+  target_link_libraries(cfgen PRIVATE cf::synth)  # cmd_synth
+  target_compile_definitions(cfgen PRIVATE CF_HAVE_SYNTH=1)
+endif()
 cf_set_warnings(cfgen)

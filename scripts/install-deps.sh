@@ -10,6 +10,7 @@ PKGS=(
   nlohmann-json3-dev libcli11-dev libpugixml-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev
+  slurmctld slurmd slurm-client munge
   sumo sumo-tools
 )
 missing=()

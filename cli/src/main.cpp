@@ -20,8 +20,13 @@ int main(int argc, char** argv) {
   cf::cli::add_check_command(app, exit_code);
   cf::cli::add_map_command(app, exit_code);
   cf::cli::add_convert_command(app, exit_code);
+#ifdef CF_HAVE_SYNTH
+  cf::cli::add_synth_command(app, exit_code);
+#endif
+#ifdef CF_HAVE_EXPORT
   cf::cli::add_export_command(app, exit_code);
   cf::cli::add_shards_command(app, exit_code);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,7 +9,8 @@
 //                       lateral extent and the lane boundary at the blocker's station) - ego width
 // Evidence records (distance_ahead, lateral clearance) per blocker; blockers with distance_ahead <= range_m
 // are in range. Measured: the minimum lateral clearance in range; fails when < min_lateral_clearance_m.
-// Not applicable when no blocker is in range or there is no target lane.
+// Not applicable when no blocker is in range, when there is no target lane, or when a candidate without an
+// explicit target lane that is moving at t0 comes to a stop short of the nearest blocker (stop, fallback).
 
 #include <algorithm>
 #include <cmath>
@@ -17,6 +18,7 @@
 
 #include "cf/geometry/polygon.hpp"
 #include "cf/rules/registry.hpp"
+#include "cf/rules/serialize.hpp"
 #include "rule_util.hpp"
 
 namespace cf::rules {
@@ -86,8 +88,22 @@ class BlockedLaneRule final : public Rule {
       blockers.emplace_back(std::max(0.0, s_min - s_front), gap - ego_width, a.id);
     }
     std::sort(blockers.begin(), blockers.end());
-    for (const auto& [dist, clr, id] : blockers) r.evidence.emplace_back(dist, clr);
     r.ids.push_back(lg.id);
+    // A rollout that comes to a stop short of the nearest blocker does not drive into the blocked section
+    // (e.g. "stop" or the fallback behind a parked car): the rule does not apply to it (collisions are
+    // clearance's business). Nothing is recorded as evidence, so re-thresholding keeps "not applicable".
+    // Only a stopping manoeuvre qualifies: no explicit target lane, moving at t0, standing at the end.
+    if (!blockers.empty() && !ctx.intent.target_lane_id && std::abs(states.front().speed_mps) > bc.stopped_speed_mps &&
+        std::abs(states.back().speed_mps) <= bc.stopped_speed_mps) {
+      const double s_last_front = frame.project(detail::front_point(states.back().box)).s_m;
+      const double s_blocker = s_front + std::get<0>(blockers.front());
+      if (std::get<0>(blockers.front()) > 0.0 && s_last_front < s_blocker) {
+        r.ids.insert(r.ids.begin(), std::get<2>(blockers.front()));
+        r.detail = "stops " + format_number(s_blocker - s_last_front) + " m before blocker " + r.ids.front() + " in " + lg.id;
+        return r;
+      }
+    }
+    for (const auto& [dist, clr, id] : blockers) r.evidence.emplace_back(dist, clr);
     const auto dec = detail::blocked_decide(r.evidence, ctx.thresholds);
     if (dec.verdict == Verdict::kNotApplicable) {
       r.detail = "no blocker within range in " + lg.id;

@@ -21,7 +21,12 @@ set(CF_CORE_AUDIT_TESTS
   test_eval.cpp
 )
 
-add_executable(test_core ${CF_CORE_LIBRARY_TESTS} ${CF_CORE_PLANNER_TESTS} ${CF_CORE_AUDIT_TESTS})
+# --- Generator (Algorithm 1 end to end on examples/scenes, golden file).
+set(CF_CORE_GENERATE_TESTS
+  test_generate.cpp
+)
+
+add_executable(test_core ${CF_CORE_LIBRARY_TESTS} ${CF_CORE_PLANNER_TESTS} ${CF_CORE_AUDIT_TESTS} ${CF_CORE_GENERATE_TESTS})
 target_link_libraries(test_core PRIVATE cf::core cf_test_support)
 target_link_libraries(test_core PRIVATE cf::io)  # planner tests read examples/scenes
 target_link_libraries(test_core PRIVATE nlohmann_json::nlohmann_json)  # audit/eval tests build tuple JSON

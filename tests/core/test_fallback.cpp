@@ -25,14 +25,14 @@ void expect_monotone_stop_profile(const Fallback& fb, const std::string& where) 
 
 TEST(Fallback, StopsBeforeARedLineWithTheMargin) {
   scene::Scene s = three_lane_scene();
-  testing::add_signal_stop_line(s, 28.0, -1);
+  testing::add_signal_stop_line(s, 22.0, -1);
   const Fallback fb = build_fallback(compute_scene_cues(s));
   expect_monotone_stop_profile(fb, "red");
   EXPECT_EQ(fb.stop_reason, "stop line s1");
   const auto& tr = fb.candidate.trajectory;
   EXPECT_LT(tr.speed_mps.back(), 0.3);
-  for (const auto& p : tr.pose) EXPECT_LE(p.position.x() + 2.4, 28.0 - 1.0);  // front bumper >= 1 m before
-  EXPECT_GE(tr.pose.back().position.x() + 2.4, 28.0 - 2.5);
+  for (const auto& p : tr.pose) EXPECT_LE(p.position.x() + 2.4, 22.0 - 1.0);  // front bumper >= 1 m before
+  EXPECT_GE(tr.pose.back().position.x() + 2.4, 22.0 - 2.5);  // the line is reachable comfortably: stop at it
   for (const auto& p : tr.pose) EXPECT_NEAR(p.position.y(), 0.0, 1e-9);     // route-aligned lane
 }
 

@@ -21,7 +21,8 @@ Fallback build_fallback(const SceneCues& c, const PlannerOptions& o) {
   const auto hp = nearest_hold_point(c, o);
   if (hp) {
     fb.stop_reason = hp->reason;
-    fb.stop_s_m = hp->s_m;
+    // The nearest safe stopping position: the hold point, or a comfortable stop short of it.
+    fb.stop_s_m = std::min(hp->s_m, s0 + free_stop_distance(c, o));
     fb.limit_s_m = hp->front_limit_s_m;
   } else {
     fb.stop_reason = "free road";

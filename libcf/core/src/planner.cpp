@@ -171,10 +171,9 @@ scene::Trajectory sample_trajectory(const SceneCues& c, const geometry::FrenetFr
       const Eigen::Vector2d dir = world(s + 0.25) - world(s - 0.25);
       p.yaw_rad = std::atan2(dir.y(), dir.x());
     }
-    // The profile speed is along the base path; the offset path is longer or shorter by |dP/ds|.
-    const double s = s_start + prof.s_m[i];
-    const double stretch = (world(s + 0.25) - world(s - 0.25)).norm() / 0.5;
-    tr.push_back(prof.t_us[i], p, i == 0 ? prof.v_mps[i] : prof.v_mps[i] * stretch);
+    // The profile speed is the progress speed along the base path (a lateral offset changes the
+    // travelled length by |dP/ds| - 1, under 2 % for the lane changes built here).
+    tr.push_back(prof.t_us[i], p, prof.v_mps[i]);
   }
   return tr;
 }
@@ -325,8 +324,11 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       notes.push_back("stop on the free road within " + fmt(d) + " m");
       return min_law({cruise, stop_at_law(d, o.stop_reserve_m)});
     }
-    notes.push_back("stop before " + hp->reason);
-    AccelLaw stop = min_law({cruise, stop_at_law(rel(hp->s_m), o.stop_reserve_m)});
+    // Stop at the hold point, or earlier when a comfortable free-road stop ends before it (so that the
+    // vehicle stands still within the horizon where it can).
+    const double s_free = c.ego_s_m + free_stop_distance(c, o);
+    notes.push_back("stop before " + hp->reason + (s_free < hp->s_m ? " (comfortable stop short of it)" : ""));
+    AccelLaw stop = min_law({cruise, stop_at_law(rel(std::min(hp->s_m, s_free)), o.stop_reserve_m)});
     if (release && hp->release_us) {
       notes.push_back("resume at " + fmt(scene::us_to_seconds(*hp->release_us)) + " s");
       return switch_law(*hp->release_us,
@@ -539,8 +541,11 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       const double half_w = 0.5 * c.footprint.width_m;
       const double target = sd == Side::kLeft ? ob.d_left_m + half_w + o.bypass_lateral_clearance_m
                                               : ob.d_right_m - half_w - o.bypass_lateral_clearance_m;
-      const double L = transition_length(target - d_start, v_nom, o);
       const double s_full = ref_s_before(c, ob.s_rear_m, o.bypass_longitudinal_margin_m);
+      // Full offset before the obstacle: shorten the transition when it is close, down to the length the
+      // curvature bound allows (below that the candidate passes it while still moving laterally).
+      const double L_curv = transition_length(target - d_start, 0.0, o);
+      const double L = std::clamp(s_full - s_start, L_curv, std::max(L_curv, transition_length(target - d_start, v_nom, o)));
       const double s0 = std::max(s_start, s_full - L);
       lat.transitions.clear();
       lat.d_initial = d_start;

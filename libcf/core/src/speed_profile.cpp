@@ -23,12 +23,18 @@ SpeedProfile integrate_speed_profile(double v0_mps, const AccelLaw& law, const L
     out.a_mps2.push_back(st.a_mps2);
   };
   record();
+  bool releasing = false;
   while (st.t_us < opt.horizon_us) {
     double a_des = std::clamp(law(st), -lim.max_decel_mps2, lim.max_accel_mps2);
     // Jerk-limited landing: release the brake so that a reaches 0 as v reaches 0 (the speed lost while
     // releasing from a at the jerk bound is a^2 / (2 j)).
-    if (a_des <= 0.0 && st.a_mps2 < 0.0 && st.v_mps <= st.a_mps2 * st.a_mps2 / (2.0 * lim.max_jerk_mps3))
+    // Once started, the release continues until standstill (or until the law asks for acceleration).
+    if (a_des > 0.0 || st.a_mps2 >= 0.0) releasing = false;
+    if (a_des <= 0.0 && st.a_mps2 < 0.0 &&
+        (releasing || st.v_mps <= st.a_mps2 * st.a_mps2 / (2.0 * lim.max_jerk_mps3))) {
       a_des = 0.0;
+      releasing = true;
+    }
     if (st.v_mps <= opt.standstill_mps && a_des <= 0.0 && st.a_mps2 <= 0.0) {
       // Standstill: held by the brakes.
       st.v_mps = 0.0;

@@ -308,10 +308,6 @@ class Synthesis {
     </vTypeDistribution>
 </additional>
 )");
-    write_text(tmp_->file("bike.add.xml"), R"(<additional>
-    <vType id="bike" vClass="bicycle" length="1.8" width="0.65" height="1.7" maxSpeed="5.5" minGap="0.5"/>
-</additional>
-)");
     // Pedestrian type goes to sumo only: duarouter would rewrite its maxSpeed to 10.44 m/s (pitfall 2).
     write_text(tmp_->file("ped.type.add.xml"), R"(<additional>
     <vType id="ped" vClass="pedestrian" length="0.3" width="0.6" height="1.75" maxSpeed="1.4" speedDev="0.1"/>
@@ -329,10 +325,11 @@ class Synthesis {
       return d;
     route_files_ = {"veh.rou.xml"};
     if (o_.cyclists && bikes) {
-      if (auto d = tool({python_, rt, "-n", net_path_, "-a", "bike.add.xml", "-o", "bike.trips.xml", "-r",
-                         "bike.rou.xml", "-b", "0", "-e", end, "-p", fmt_num(5.0 / o_.density), "--vehicle-class",
-                         "bicycle", "--min-distance", fmt_num(min_dist / 2), "--seed", seed(1), "--prefix", "bike",
-                         "--trip-attributes", "type=\"bike\" departLane=\"best\"", "--validate"},
+      // --vehicle-class adds SUMO's standard bicycle vType to the route file (and excludes a type attribute).
+      if (auto d = tool({python_, rt, "-n", net_path_, "-o", "bike.trips.xml", "-r", "bike.rou.xml", "-b", "0", "-e",
+                         end, "-p", fmt_num(5.0 / o_.density), "--vehicle-class", "bicycle", "--min-distance",
+                         fmt_num(min_dist / 2), "--seed", seed(1), "--prefix", "bike", "--trip-attributes",
+                         "departLane=\"best\"", "--validate"},
                         "trips_bike.log", "randomTrips.py (cyclists)");
           !d.empty())
         return d;

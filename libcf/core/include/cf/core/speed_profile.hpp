@@ -47,7 +47,8 @@ struct IntegrationOptions {
   std::int64_t output_step_us = 100'000;     ///< candidate grid: 0.1 s
   std::int64_t integration_step_us = 10'000; ///< internal step (must divide output_step_us)
   /// Below this speed with a non-positive command the vehicle is held at standstill (v = 0, a = 0).
-  double standstill_mps = 0.05;
+  /// Small, so that the brake release (see integrate_speed_profile) has brought a close to 0 by then.
+  double standstill_mps = 0.001;
 };
 
 /// Integrates v' = a, a' = clamp((a_des - a)/dt, +-jerk) from (v0, a = 0) with a_des = clamp(law(state),

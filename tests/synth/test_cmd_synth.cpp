@@ -1,0 +1,123 @@
+// `cfgen synth` end to end through the built binary: byte-identical reruns, valid scenes, --then-generate,
+// --json, --help and exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Run {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+Run cfgen(const std::string& args) {
+  const fs::path err = fs::temp_directory_path() / ("cf_test_cmd_synth_err_" + std::to_string(::getpid()));
+  const std::string cmd = std::string("\"") + CF_CFGEN_BIN + "\" " + args + " 2>\"" + err.string() + "\"";
+  Run r;
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
+  const int st = ::pclose(p);
+  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  std::ifstream e(err);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  fs::remove(err);
+  return r;
+}
+
+std::map<std::string, std::string> read_dir(const fs::path& d) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(d)) {
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    out[e.path().filename().string()] = ss.str();
+  }
+  return out;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+class CmdSynth : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("cf_test_cmd_synth_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CmdSynth, RerunIsByteIdenticalAndScenesValidate) {
+  const std::string common = "synth --net grid --seed 11 --scenes 4 --egos-per-time 2 --json -q";
+  const Run a = cfgen(common + " -o \"" + (dir_ / "a").string() + "\" --then-generate \"" + (dir_ / "a.jsonl").string() + "\"");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const Run b = cfgen(common + " -o \"" + (dir_ / "b").string() + "\" --then-generate \"" + (dir_ / "b.jsonl").string() + "\"");
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto fa = read_dir(dir_ / "a"), fb = read_dir(dir_ / "b");
+  ASSERT_EQ(fa.size(), 4u);
+  EXPECT_EQ(fa, fb);
+  const std::string ta = slurp(dir_ / "a.jsonl");
+  EXPECT_FALSE(ta.empty());
+  EXPECT_EQ(ta, slurp(dir_ / "b.jsonl"));
+
+  const auto j = nlohmann::json::parse(a.out);
+  EXPECT_EQ(j.at("scenes").get<int>(), 4);
+  EXPECT_EQ(j.at("net").get<std::string>(), "grid");
+  EXPECT_EQ(j.at("traffic_lights").get<int>(), 9);
+  // Every tuple line belongs to one of the written scenes; the generator saw all of them.
+  EXPECT_EQ(j.at("generate").at("scenes_read").get<int>(), 4);
+  std::istringstream lines(ta);
+  int n = 0;
+  for (std::string l; std::getline(lines, l); ++n) {
+    const auto t = nlohmann::json::parse(l);
+    ASSERT_TRUE(t.contains("scene_id")) << l.substr(0, 200);
+    EXPECT_TRUE(fa.count(t.at("scene_id").get<std::string>() + ".json")) << t.at("scene_id");
+  }
+  EXPECT_EQ(n, j.at("generate").at("tuples").get<int>());
+
+  const Run v = cfgen("validate \"" + (dir_ / "a").string() + "\"");
+  EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
+}
+
+TEST_F(CmdSynth, HelpAndErrors) {
+  const Run h = cfgen("synth --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("--then-generate"), std::string::npos);
+  EXPECT_NE(h.out.find("--net"), std::string::npos);
+
+  const Run bad = cfgen("synth --net nowhere.txt -o \"" + (dir_ / "x").string() + "\"");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("expected grid, spider, FILE.net.xml or FILE.xodr"), std::string::npos) << bad.err;
+
+  const Run missing = cfgen("synth --net \"" + (dir_ / "none.net.xml").string() + "\" -o \"" + (dir_ / "x").string() + "\"");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.err.find("none.net.xml: no such network file"), std::string::npos) << missing.err;
+
+  const Run ego = cfgen("synth --net grid --scenes 1 --ego nobody -q -o \"" + (dir_ / "e").string() + "\"");
+  EXPECT_EQ(ego.exit_code, 1);
+  EXPECT_NE(ego.err.find("unknown ego id 'nobody'"), std::string::npos) << ego.err;
+  EXPECT_TRUE(!fs::exists(dir_ / "e") || fs::is_empty(dir_ / "e"));  // no partial output
+}
+
+}  // namespace
