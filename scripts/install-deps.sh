@@ -10,9 +10,11 @@ PKGS=(
   nlohmann-json3-dev libcli11-dev libpugixml-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev
-  slurmctld slurmd slurm-client munge
-  sumo sumo-tools
 )
+# Optional modules (off by default, see CMakeLists.txt): CF_WITH_SYNTH=1 / CF_WITH_EXPORT=1 in the
+# environment add SUMO / Slurm.
+[ "${CF_WITH_SYNTH:-0}" = 1 ] && PKGS+=(sumo sumo-tools)
+[ "${CF_WITH_EXPORT:-0}" = 1 ] && PKGS+=(slurmctld slurmd slurm-client munge)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -87,7 +87,6 @@ int run_synth(SynthArgs& a) {
     written.push_back(path);
     if (gen) {
       const core::SceneTuples t = gen->run(*back);
-      gsum.scenes_read++;
       gsum.add(t);
       for (const auto& tu : t.tuples) {
         tuples_out->write(tu.json);

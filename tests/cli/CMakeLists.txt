@@ -2,6 +2,7 @@
 set(CF_CLI_TEST_SOURCES
   test_cmd_validate.cpp
   test_cmd_info.cpp
+  test_cmd_generate.cpp
 )
 add_executable(test_cli ${CF_CLI_TEST_SOURCES})
 target_link_libraries(test_cli PRIVATE cf_test_support nlohmann_json::nlohmann_json)

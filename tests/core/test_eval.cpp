@@ -235,7 +235,8 @@ TEST(Eval, TrajectoryFromPredictedPath) {
   for (int k = 0; k < 8; ++k) diag[k] = Eigen::Vector2d(k + 1.0, k + 1.0);
   for (double y : path_tangent_yaw(diag)) EXPECT_NEAR(y, std::numbers::pi / 4, 1e-12);
   // A stopped prediction (all points at the origin) keeps the ego heading.
-  std::array<Eigen::Vector2d, 8> still{};
+  std::array<Eigen::Vector2d, 8> still;
+  still.fill(Eigen::Vector2d::Zero());  // Eigen vectors are not zero-initialised by {}
   for (double y : path_tangent_yaw(still)) EXPECT_DOUBLE_EQ(y, 0.0);
 
   scene::Scene s;

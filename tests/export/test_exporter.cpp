@@ -171,7 +171,7 @@ TEST(ExporterInput, BadLinesAreDiagnosedAndNothingIsWritten) {
   for (const auto& dg : r.diagnostics()) got.push_back(format_diagnostic(dg));
   ASSERT_EQ(got.size(), 4u);
   EXPECT_EQ(got[0], "bad.jsonl:2: /path/3: expected [x_m, y_m]");
-  EXPECT_EQ(got[1].rfind("bad.jsonl:3:2: invalid JSON", 0), 0u) << got[1];
+  EXPECT_EQ(got[1].rfind("bad.jsonl:3:3: invalid JSON: syntax error while parsing object key", 0), 0u) << got[1];
   EXPECT_EQ(got[2], "bad.jsonl:4: /instruction/text: required field missing");
   EXPECT_EQ(got[3].rfind("bad.jsonl:5: /tuple_id: duplicate tuple id", 0), 0u) << got[3];
   EXPECT_TRUE(tree(d.str()).empty()) << "partial output left behind";
@@ -280,11 +280,12 @@ TEST(ExporterWebDataset, PythonTarfileReadsShardsAndPartsRollOver) {
   const json got = json::parse(out);
   std::size_t samples = 0;
   for (const auto& t : got["tars"]) {
-    EXPECT_EQ(t["format"], 1) << "tarfile.USTAR_FORMAT";
     for (const auto& m : t["members"]) {
       EXPECT_EQ(m["mode"], 0644);
       EXPECT_EQ(m["mtime"], 0);
       EXPECT_EQ(m["uid"], 0);
+      EXPECT_EQ(m["type"], "0");
+      EXPECT_EQ(m["ustar"], true) << m["name"];
     }
     for (const auto& s : t["samples"]) {
       ++samples;

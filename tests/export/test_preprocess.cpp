@@ -28,13 +28,13 @@ TEST(Preprocess, TilesAreTheLeftAndRightHalvesAt448) {
   const cv::Mat r = cv::imdecode(std::vector<unsigned char>(t.right_jpg.begin(), t.right_jpg.end()), cv::IMREAD_COLOR);
   ASSERT_EQ(l.size(), cv::Size(448, 448));
   ASSERT_EQ(r.size(), cv::Size(448, 448));
-  const cv::Vec3b lc = l.at<cv::Vec3b>(224, 224), rc = r.at<cv::Vec3b>(224, 100), bar = r.at<cv::Vec3b>(224, 440);
+  const cv::Vec3b lc = l.at<cv::Vec3b>(224, 224), rc = r.at<cv::Vec3b>(224, 100), bar = r.at<cv::Vec3b>(224, 420);
   EXPECT_GT(lc[2], 230);  // red (BGR)
   EXPECT_LT(lc[0], 25);
   EXPECT_GT(rc[0], 230);  // blue
   EXPECT_LT(rc[2], 25);
-  EXPECT_GT(bar[1], 230);  // the bar is the last 1/16 of the width: x in [420, 448) of the right tile
-  EXPECT_GT(r.at<cv::Vec3b>(224, 400)[0], 230);
+  EXPECT_GT(bar[1], 230);  // the bar is the last 1/8 of the right half: x in [392, 448) of the right tile
+  EXPECT_GT(r.at<cv::Vec3b>(224, 380)[0], 230);
   // JPEG sizes are readable without decoding.
   write_text(d.str("l.jpg"), t.left_jpg);
   int w = 0, h = 0;

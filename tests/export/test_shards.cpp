@@ -46,13 +46,13 @@ TEST(Shards, VerifyNamesCorruptMissingAndStaleShards) {
   EXPECT_TRUE(ok->ok());
   EXPECT_EQ(ok->num_shards, 5);
 
-  // Flip one byte of shard 1's annotation (same size: only the checksum can tell).
-  std::string a = read_file(d.str("t-00001.jsonl"));
+  // Flip one byte of shard 3's annotation (same size: only the checksum can tell).
+  std::string a = read_file(d.str("t-00003.jsonl"));
   ASSERT_FALSE(a.empty());
   a[a.size() / 2] ^= 0x20;
-  write_text(d.str("t-00001.jsonl"), a);
-  // Shard 3 never finished: no manifest. Shard 4: a manifest from another input.
-  fs::remove(manifest_path(d.str(), "t", 3));
+  write_text(d.str("t-00003.jsonl"), a);
+  // Shard 1 never finished: no manifest. Shard 4: a manifest from another input.
+  fs::remove(manifest_path(d.str(), "t", 1));
   auto m = read_manifest(manifest_path(d.str(), "t", 4));
   ASSERT_TRUE(m.ok());
   ShardManifest stale = *m;
@@ -64,9 +64,9 @@ TEST(Shards, VerifyNamesCorruptMissingAndStaleShards) {
   EXPECT_FALSE(st->ok());
   EXPECT_EQ(st->bad_indices(), (std::vector<int>{1, 3, 4}));
   EXPECT_EQ(array_ranges(st->bad_indices()), "1,3-4");
-  EXPECT_EQ(st->shards[1].state, ShardStatus::State::kCorrupt);
-  EXPECT_NE(st->shards[1].detail.find("t-00001.jsonl: sha256"), std::string::npos) << st->shards[1].detail;
-  EXPECT_EQ(st->shards[3].state, ShardStatus::State::kMissing);
+  EXPECT_EQ(st->shards[3].state, ShardStatus::State::kCorrupt);
+  EXPECT_NE(st->shards[3].detail.find("t-00003.jsonl: sha256"), std::string::npos) << st->shards[3].detail;
+  EXPECT_EQ(st->shards[1].state, ShardStatus::State::kMissing);
   EXPECT_EQ(st->shards[4].state, ShardStatus::State::kStale);
 
   auto merged = merge_dataset(d.str(), {});

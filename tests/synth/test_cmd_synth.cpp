@@ -16,15 +16,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Run {
+struct CmdRun {
   int exit_code = -1;
   std::string out, err;
 };
 
-Run cfgen(const std::string& args) {
+CmdRun cfgen(const std::string& args) {
   const fs::path err = fs::temp_directory_path() / ("cf_test_cmd_synth_err_" + std::to_string(::getpid()));
   const std::string cmd = std::string("\"") + CF_CFGEN_BIN + "\" " + args + " 2>\"" + err.string() + "\"";
-  Run r;
+  CmdRun r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
   char buf[4096];
@@ -70,9 +70,9 @@ class CmdSynth : public ::testing::Test {
 
 TEST_F(CmdSynth, RerunIsByteIdenticalAndScenesValidate) {
   const std::string common = "synth --net grid --seed 11 --scenes 4 --egos-per-time 2 --json -q";
-  const Run a = cfgen(common + " -o \"" + (dir_ / "a").string() + "\" --then-generate \"" + (dir_ / "a.jsonl").string() + "\"");
+  const CmdRun a = cfgen(common + " -o \"" + (dir_ / "a").string() + "\" --then-generate \"" + (dir_ / "a.jsonl").string() + "\"");
   ASSERT_EQ(a.exit_code, 0) << a.err;
-  const Run b = cfgen(common + " -o \"" + (dir_ / "b").string() + "\" --then-generate \"" + (dir_ / "b.jsonl").string() + "\"");
+  const CmdRun b = cfgen(common + " -o \"" + (dir_ / "b").string() + "\" --then-generate \"" + (dir_ / "b.jsonl").string() + "\"");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto fa = read_dir(dir_ / "a"), fb = read_dir(dir_ / "b");
   ASSERT_EQ(fa.size(), 4u);
@@ -96,25 +96,25 @@ TEST_F(CmdSynth, RerunIsByteIdenticalAndScenesValidate) {
   }
   EXPECT_EQ(n, j.at("generate").at("tuples").get<int>());
 
-  const Run v = cfgen("validate \"" + (dir_ / "a").string() + "\"");
+  const CmdRun v = cfgen("validate \"" + (dir_ / "a").string() + "\"");
   EXPECT_EQ(v.exit_code, 0) << v.out << v.err;
 }
 
 TEST_F(CmdSynth, HelpAndErrors) {
-  const Run h = cfgen("synth --help");
+  const CmdRun h = cfgen("synth --help");
   EXPECT_EQ(h.exit_code, 0);
   EXPECT_NE(h.out.find("--then-generate"), std::string::npos);
   EXPECT_NE(h.out.find("--net"), std::string::npos);
 
-  const Run bad = cfgen("synth --net nowhere.txt -o \"" + (dir_ / "x").string() + "\"");
+  const CmdRun bad = cfgen("synth --net nowhere.txt -o \"" + (dir_ / "x").string() + "\"");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("expected grid, spider, FILE.net.xml or FILE.xodr"), std::string::npos) << bad.err;
 
-  const Run missing = cfgen("synth --net \"" + (dir_ / "none.net.xml").string() + "\" -o \"" + (dir_ / "x").string() + "\"");
+  const CmdRun missing = cfgen("synth --net \"" + (dir_ / "none.net.xml").string() + "\" -o \"" + (dir_ / "x").string() + "\"");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("none.net.xml: no such network file"), std::string::npos) << missing.err;
 
-  const Run ego = cfgen("synth --net grid --scenes 1 --ego nobody -q -o \"" + (dir_ / "e").string() + "\"");
+  const CmdRun ego = cfgen("synth --net grid --scenes 1 --ego nobody -q -o \"" + (dir_ / "e").string() + "\"");
   EXPECT_EQ(ego.exit_code, 1);
   EXPECT_NE(ego.err.find("unknown ego id 'nobody'"), std::string::npos) << ego.err;
   EXPECT_TRUE(!fs::exists(dir_ / "e") || fs::is_empty(dir_ / "e"));  // no partial output

@@ -282,7 +282,10 @@ TEST_F(SynthGrid, RedLightMakesOvertakeNonExecutable) {
       ASSERT_NE(sig, nullptr);
       const Eigen::Vector2d mid = 0.5 * (sl.line[0] + sl.line[1]);
       const double dist = (mid - s.ego.current().pose.position).norm();
-      if (sig->state_at(0) == SignalState::kRed && dist > 8.0 && dist < 45.0) red_ahead = true;
+      // Moving towards it: overtaking from a standstill keeps the ego where it is (speed 0), which is
+      // executable and not what this case is about.
+      if (sig->state_at(0) == SignalState::kRed && dist > 8.0 && dist < 45.0 && s.ego.current().speed_mps > 2.0)
+        red_ahead = true;
     }
     if (!red_ahead) continue;
     ++red_approaches;

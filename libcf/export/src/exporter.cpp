@@ -476,7 +476,11 @@ struct Exporter::Impl {
     try {
       j = OJson::parse(line);
     } catch (const nlohmann::json::parse_error& e) {
-      Diagnostic d = make_error(file, line_no, "", std::string("invalid JSON: ") + e.what());
+      // e.what() is "[json.exception.parse_error.101] parse error at line 1, column 3: <reason>".
+      std::string why = e.what();
+      if (const auto c = why.find("column "); c != std::string::npos)
+        if (const auto colon = why.find(": ", c); colon != std::string::npos) why = why.substr(colon + 2);
+      Diagnostic d = make_error(file, line_no, "", "invalid JSON: " + why);
       d.column = static_cast<int>(e.byte);
       diags.push_back(d);
       return;

@@ -74,12 +74,18 @@ std::string turn_of(const std::string& dir) {
   return "";
 }
 
+/// Outer rings counter-clockwise (the scene convention; the native reader would otherwise reorient them).
+std::vector<Eigen::Vector2d> ccw(std::vector<Eigen::Vector2d> r) {
+  if (signed_area(r) < 0) std::reverse(r.begin(), r.end());
+  return r;
+}
+
 std::vector<PolygonWithHoles2> lane_polygons(const scene::Lane& lane) {
   std::vector<PolygonWithHoles2> out;
   std::vector<Eigen::Vector2d> ring = lane.left.polyline;
   ring.insert(ring.end(), lane.right.polyline.rbegin(), lane.right.polyline.rend());
   if (std::abs(signed_area(ring)) > 1e-6 && is_simple_polygon(ring)) {
-    out.push_back(PolygonWithHoles2{Polygon2{ring}, {}});
+    out.push_back(PolygonWithHoles2{Polygon2{ccw(ring)}, {}});
     return out;
   }
   // Sharp turns fold the mitred offsets: fall back to one rectangle per centreline segment.
@@ -89,7 +95,7 @@ std::vector<PolygonWithHoles2> lane_polygons(const scene::Lane& lane) {
     const Eigen::Vector2d d = (c[i + 1] - c[i]).normalized();
     const Eigen::Vector2d n = left_normal(d) * hw;
     std::vector<Eigen::Vector2d> r{c[i] - n, c[i + 1] - n, c[i + 1] + n, c[i] + n};
-    if (std::abs(signed_area(r)) > 1e-6) out.push_back(PolygonWithHoles2{Polygon2{r}, {}});
+    if (std::abs(signed_area(r)) > 1e-6) out.push_back(PolygonWithHoles2{Polygon2{ccw(r)}, {}});
   }
   return out;
 }
@@ -260,8 +266,9 @@ PreparedMap prepare_map(const SumoNet& net) {
   for (const auto& [jid, j] : net.junctions) {
     if (j.type == "internal" || j.type == "dead_end") continue;
     if (!usable_ring(j.shape.vertices)) continue;
-    pm.zones[jid] = scene::ConflictZone{jid, scene::ZoneKind::kJunction, j.shape};
-    pm.junction_drivable[jid] = PolygonWithHoles2{j.shape, {}};
+    const Polygon2 shape{ccw(j.shape.vertices)};
+    pm.zones[jid] = scene::ConflictZone{jid, scene::ZoneKind::kJunction, shape};
+    pm.junction_drivable[jid] = PolygonWithHoles2{shape, {}};
   }
 
   // Crossings: pedestrian conflict zones.
@@ -277,7 +284,7 @@ PreparedMap prepare_map(const SumoNet& net) {
       ring = {c.front() - n, c.back() - n, c.back() + n, c.front() + n};
       if (!usable_ring(ring)) continue;
     }
-    pm.crosswalks[id] = scene::Crosswalk{id, Polygon2{ring}};
+    pm.crosswalks[id] = scene::Crosswalk{id, Polygon2{ccw(ring)}};
   }
 
   // Stop lines and signals at controlled ends of normal vehicle lanes.

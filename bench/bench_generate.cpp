@@ -1,0 +1,46 @@
+// End-to-end generator throughput: parsed scenes -> serialised tuples (cues, activation, ~20-30 candidates,
+// rule checks, fallback, JSON), on the bundled example scenes. One core (the Generator is single-threaded per
+// scene; `cfgen generate --jobs N` scales across scenes).
+#include <benchmark/benchmark.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cf/core/generate.hpp"
+#include "cf/io/native_scene.hpp"
+
+namespace {
+
+std::vector<cf::scene::Scene> load_examples() {
+  std::vector<cf::scene::Scene> out;
+  for (const char* n : {"blocked_lane", "intersection_turn", "lane_change_traffic", "multi_lane_leader",
+                        "pedestrian_crosswalk", "red_light"}) {
+    auto r = cf::io::read_scene_file(std::string(CF_REPO_DIR) + "/examples/scenes/" + n + ".json");
+    if (!r) throw std::runtime_error(std::string("cannot read example scene ") + n);
+    out.push_back(*r);
+  }
+  return out;
+}
+
+void BM_GenerateExampleScene(benchmark::State& state) {
+  static const auto scenes = load_examples();
+  cf::core::GeneratorOptions o;
+  o.tool_version = "bench";
+  const cf::core::Generator gen(o);
+  std::size_t i = 0, tuples = 0, bytes = 0;
+  for (auto _ : state) {
+    const auto st = gen.run(scenes[i++ % scenes.size()]);
+    tuples += st.tuples.size();
+    for (const auto& t : st.tuples) bytes += t.json.size() + 1;
+    benchmark::DoNotOptimize(st);
+  }
+  state.counters["scenes_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["tuples_per_scene"] = static_cast<double>(tuples) / static_cast<double>(state.iterations());
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
+}
+BENCHMARK(BM_GenerateExampleScene)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
