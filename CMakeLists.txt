@@ -10,8 +10,8 @@ endif()
 
 option(CF_BUILD_TESTS "Build the test suite" ON)
 option(CF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(CF_WITH_SYNTH "Build SUMO scene synthesis (cf_synth, `cfgen synth`; needs sumo + sumo-tools)" OFF)
-option(CF_WITH_EXPORT "Build training-shard exporters (cf_export, `cfgen export`/`shards`)" OFF)
+option(CF_WITH_SYNTH "Build SUMO scene synthesis (cf_synth, `cfgen synth`; needs sumo + sumo-tools)" ON)
+option(CF_WITH_EXPORT "Build training-shard exporters (cf_export, `cfgen export`/`shards`)" ON)
 
 # Order matters: Eigen first, or fcl's exported target lacks Eigen3::Eigen.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Configures and builds cfgen (Release) into ./build with -j2.
+# Configures and builds cfgen (Release) into ./build with -j2. CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 in the
+# environment leave out SUMO synthesis / the learner exporters (as in scripts/install-deps.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCF_BUILD_TESTS=ON -DCF_BUILD_BENCHMARKS=ON >/dev/null
+onoff() { [ "${1:-1}" = 1 ] && echo ON || echo OFF; }
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCF_BUILD_TESTS=ON -DCF_BUILD_BENCHMARKS=ON \
+  -DCF_WITH_SYNTH="$(onoff "${CF_WITH_SYNTH:-1}")" -DCF_WITH_EXPORT="$(onoff "${CF_WITH_EXPORT:-1}")" >/dev/null
 cmake --build build -j2

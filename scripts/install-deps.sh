@@ -11,10 +11,11 @@ PKGS=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev
 )
-# Optional modules (off by default, see CMakeLists.txt): CF_WITH_SYNTH=1 / CF_WITH_EXPORT=1 in the
-# environment add SUMO / Slurm.
-[ "${CF_WITH_SYNTH:-0}" = 1 ] && PKGS+=(sumo sumo-tools)
-[ "${CF_WITH_EXPORT:-0}" = 1 ] && PKGS+=(slurmctld slurmd slurm-client munge)
+# SUMO (cfgen synth and its tests) and a single-node Slurm with munge (the Slurm array test of cfgen
+# export). CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 in the environment leave them out (then configure with
+# -DCF_WITH_SYNTH=OFF / -DCF_WITH_EXPORT=OFF).
+[ "${CF_WITH_SYNTH:-1}" = 1 ] && PKGS+=(sumo sumo-tools)
+[ "${CF_WITH_EXPORT:-1}" = 1 ] && PKGS+=(slurmctld slurmd slurm-client munge)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

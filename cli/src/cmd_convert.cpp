@@ -11,6 +11,7 @@
 #include "cf/io/bench2drive.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/io/opendrive.hpp"
+#include "bench2drive_inputs.hpp"
 #include "commands.hpp"
 
 namespace cf::cli {
@@ -20,78 +21,26 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ConvertArgs {
-  std::vector<std::string> clips;
-  std::vector<std::string> maps;
-  std::string routes;
+  Bench2DriveArgs b2d;
   std::string out_dir;
-  int every = 1;
-  double map_radius_m = 60.0;
-  bool allow_partial = false;
-  bool strict = false;
   bool json = false;
-  bool verbose = false;
 };
 
-// A clip folder has an anno/ subfolder; any other folder is searched one level down for clip folders.
-std::vector<std::string> expand_clips(const std::vector<std::string>& args, std::vector<std::string>& missing) {
-  std::vector<std::string> out;
-  for (const auto& a : args) {
-    std::error_code ec;
-    if (fs::is_directory(fs::path(a) / "anno", ec)) {
-      out.push_back(a);
-      continue;
-    }
-    std::vector<std::string> found;
-    if (fs::is_directory(a, ec))
-      for (const auto& e : fs::directory_iterator(a, ec))
-        if (fs::is_directory(e.path() / "anno", ec)) found.push_back(e.path().string());
-    std::sort(found.begin(), found.end());
-    if (found.empty()) missing.push_back(a);
-    out.insert(out.end(), found.begin(), found.end());
-  }
-  return out;
-}
-
 int run(const ConvertArgs& a) {
-  cf::io::Bench2DriveOptions opt;
-  opt.every_n_frames = a.every;
-  opt.map_radius_m = a.map_radius_m;
-  opt.require_full_history = !a.allow_partial;
-  opt.require_full_future = !a.allow_partial;
-  opt.strict = a.strict;
-  cf::io::Bench2DriveConverter conv(opt);
-
+  const Bench2DriveArgs& b = a.b2d;
   std::int64_t printed_warnings = 0;
   auto on_diag = [&](const cf::Diagnostic& d) {
-    if (d.severity == cf::Severity::kError || a.verbose) {
+    if (d.severity == cf::Severity::kError || b.verbose) {
       std::cerr << cf::format_diagnostic(d) << "\n";
       if (d.severity != cf::Severity::kError) ++printed_warnings;
     }
   };
-
-  // Maps: parsed once per town (the file stem names the town, e.g. Town05.xodr) and reused for every frame.
-  for (const auto& m : a.maps) {
-    auto odr = cf::io::read_opendrive_file(m, cf::io::OpenDriveOptions{});
-    if (!odr) {
-      for (const auto& d : odr.diagnostics()) std::cerr << cf::format_diagnostic(d) << "\n";
-      return 1;
-    }
-    cf::scene::Map map = cf::io::to_scene_map(odr.value(), cf::io::OpenDriveOptions{});
-    const std::string town = fs::path(m).stem().string();
-    if (map.name.empty()) map.name = town;
-    conv.add_map(town, std::move(map));
-  }
-  if (!a.routes.empty()) {
-    auto routes = cf::io::read_leaderboard_routes(a.routes);
-    if (!routes) {
-      for (const auto& d : routes.diagnostics()) std::cerr << cf::format_diagnostic(d) << "\n";
-      return 1;
-    }
-    conv.set_routes(std::move(routes).value());
-  }
+  auto conv_ptr = make_bench2drive_converter(b);
+  if (!conv_ptr) return 1;
+  cf::io::Bench2DriveConverter& conv = *conv_ptr;
 
   std::vector<std::string> missing;
-  const std::vector<std::string> clips = expand_clips(a.clips, missing);
+  const std::vector<std::string> clips = expand_bench2drive_clips(b.clips, missing);
   for (const auto& m : missing) std::cerr << m << ": not a Bench2Drive clip folder (no anno/) and contains none\n";
   std::error_code ec;
   fs::create_directories(a.out_dir, ec);
@@ -111,15 +60,14 @@ int run(const ConvertArgs& a) {
         on_diag);
     if (!ok) {
       ++clip_failures;
-      if (a.strict) {
+      if (b.strict) {
         stopped = true;
         break;
       }
     }
   }
   const auto& st = conv.stats();
-  std::int64_t skipped = 0;
-  for (const auto& [k, v] : st.skipped) skipped += v;
+  const std::int64_t skipped = bench2drive_skipped(st);
   if (a.json) {
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     j["clips"] = st.clips;
@@ -142,7 +90,7 @@ int run(const ConvertArgs& a) {
     for (const auto& [k, v] : st.skipped) std::cout << "  skipped " << k << ": " << v << "\n";
     for (const auto& [k, v] : st.bad_frames) std::cout << "  bad frames " << k << ": " << v << "\n";
     std::cout << "errors: " << st.errors << "  warnings: " << st.warnings
-              << (a.verbose || st.warnings == 0 ? "" : " (-v prints them)") << "\n";
+              << (b.verbose || st.warnings == 0 ? "" : " (-v prints them)") << "\n";
     if (stopped) std::cout << "stopped at the first error (--strict)\n";
   }
   return (st.errors > 0 || clip_failures > 0 || !missing.empty()) ? 1 : 0;
@@ -157,20 +105,12 @@ void add_convert_command(CLI::App& app, int& exit_code) {
       "<clip>_<frame>.json. Bench2Drive: see docs/bench2drive.md. Bad frames are reported, skipped and counted; "
       "exit code 1 when any error was reported.");
   auto a = std::make_shared<ConvertArgs>();
-  cmd->add_option("--bench2drive", a->clips,
+  cmd->add_option("--bench2drive", a->b2d.clips,
                   "Bench2Drive clip folders (<Scenario>_<Town>_Route<id>_Weather<id> with anno/), or folders of clips")
       ->required();
-  cmd->add_option("--map", a->maps, "OpenDRIVE map of a town (file stem = town, e.g. Town05.xodr); repeatable");
-  cmd->add_option("--routes", a->routes, "Leaderboard routes XML; the clip's route id selects the route");
-  cmd->add_option("--every", a->every, "A decision time every N frames (10 Hz frames; 5 = 2 Hz)")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--map-radius", a->map_radius_m, "Map crop radius around the ego (m)")->check(CLI::PositiveNumber);
-  cmd->add_flag("--allow-partial", a->allow_partial,
-                "Also convert frames without the full 1.5 s history / 4.0 s future (clip start and end)");
-  cmd->add_flag("--strict", a->strict, "Stop at the first error");
+  add_bench2drive_options(cmd, a->b2d);
   cmd->add_option("-o,--output", a->out_dir, "Output folder for the scene files")->required();
   cmd->add_flag("--json", a->json, "Print the summary as JSON");
-  cmd->add_flag("-v,--verbose", a->verbose, "Also print warnings");
   cmd->callback([a, &exit_code] { exit_code = run(*a); });
 }
 

@@ -1,12 +1,17 @@
 // cfgen generate: scenes -> canonical tuple JSONL (Algorithm 1), streamed, parallel, deterministic.
-#include <atomic>
+#include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <functional>
 #include <iostream>
+#include <memory>
+#include <mutex>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
-#include <variant>
 #include <vector>
 
 #include "cf/base/atomic_file.hpp"
@@ -15,8 +20,14 @@
 #include "cf/core/instruction_library.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/rules/serialize.hpp"
+#include "bench2drive_inputs.hpp"
 #include "commands.hpp"
 #include "inputs.hpp"
+#ifdef CF_HAVE_EXPORT
+#include "cf/export/exporter.hpp"
+#include "cf/export/shard.hpp"
+#include "export_inputs.hpp"
+#endif
 #include "progress.hpp"
 
 namespace cf::cli {
@@ -24,6 +35,10 @@ namespace {
 
 struct GenerateArgs {
   std::vector<std::string> inputs;
+  Bench2DriveArgs b2d;
+#ifdef CF_HAVE_EXPORT
+  ExportCliArgs ex;
+#endif
   std::string output;
   unsigned jobs = 0;
   std::string thresholds;
@@ -35,18 +50,72 @@ struct GenerateArgs {
   std::string summary_json;
 };
 
+/// One input: a native scene file (read by the worker), or a scene converted from a log.
+struct WorkIn {
+  std::string file;
+  std::optional<scene::Scene> scene;
+};
+
 /// What a worker hands back for one input: the scene's tuples, or why the scene was skipped.
 struct WorkOut {
   std::string file;
   std::optional<core::SceneTuples> tuples;
   std::vector<Diagnostic> diagnostics;
   std::string skip_reason;
+  bool other_shard = false;
+};
+
+/// A bounded hand-over from the log-converter thread to the generator: memory stays bounded by `capacity`
+/// scenes whatever the clip length.
+class SceneQueue {
+ public:
+  explicit SceneQueue(std::size_t capacity) : capacity_(capacity) {}
+  /// Blocks while full; false once closed (the consumer gave up).
+  bool push(scene::Scene&& s) {
+    std::unique_lock<std::mutex> lk(mu_);
+    cv_.wait(lk, [&] { return closed_ || q_.size() < capacity_; });
+    if (closed_) return false;
+    q_.push_back(std::move(s));
+    cv_.notify_all();
+    return true;
+  }
+  /// Blocks while empty; nullopt once closed and drained.
+  std::optional<scene::Scene> pop() {
+    std::unique_lock<std::mutex> lk(mu_);
+    cv_.wait(lk, [&] { return closed_ || !q_.empty(); });
+    if (q_.empty()) return std::nullopt;
+    scene::Scene s = std::move(q_.front());
+    q_.pop_front();
+    cv_.notify_all();
+    return s;
+  }
+  void close() {
+    std::lock_guard<std::mutex> lk(mu_);
+    closed_ = true;
+    cv_.notify_all();
+  }
+
+ private:
+  std::size_t capacity_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<scene::Scene> q_;
+  bool closed_ = false;
+};
+
+/// Where the tuple lines go: one JSONL file, or (with --format) the learner exporter.
+struct TupleOutput {
+  std::function<void(const std::string& line)> write;
+  std::function<bool(const std::string& scene_id)> wanted = [](const std::string&) { return true; };
+  std::function<int()> commit;  ///< exit code
+  std::function<void()> abort;
 };
 
 std::string summary_text(const core::GenerateSummary& s, const std::string& output) {
   std::ostringstream os;
   os << "scenes: " << s.scenes_read << " read, " << s.scenes_skipped << " skipped\n";
   for (const auto& [reason, n] : s.skipped_by_reason) os << "  skipped (" << reason << "): " << n << "\n";
+  if (s.scenes_other_shards) os << "  left to other shards: " << s.scenes_other_shards << "\n";
   os << "tuples: " << s.tuples << " (" << s.reference_tuples << " reference, " << (s.tuples - s.reference_tuples)
      << " counterfactual), executable " << s.executable << " ("
      << rules::format_number(std::round(1000.0 * s.executable_ratio()) / 10.0) << "%)\n";
@@ -97,66 +166,233 @@ int run_generate(const GenerateArgs& a) {
     }
     opt.classes.insert(std::string(cls->id));
   }
-  const ExpandedInputs in = expand_inputs(a.inputs, {".json"});
-  for (const auto& m : in.missing) std::cerr << m << ": error: no such file or directory\n";
-  if (!in.missing.empty()) return 1;
-  if (in.files.empty()) {
-    std::cerr << "cfgen generate: no scene files (*.json) in the inputs\n";
+  const bool from_logs = !a.b2d.clips.empty();
+  if (from_logs && !a.inputs.empty()) {
+    std::cerr << "cfgen generate: give either scene files or --bench2drive clips, not both\n";
     return 1;
+  }
+  ExpandedInputs in;
+  std::vector<std::string> clips;
+  if (from_logs) {
+    std::vector<std::string> missing;
+    clips = expand_bench2drive_clips(a.b2d.clips, missing);
+    for (const auto& m : missing) std::cerr << m << ": not a Bench2Drive clip folder (no anno/) and contains none\n";
+    if (!missing.empty()) return 1;
+  } else {
+    if (a.inputs.empty()) {
+      std::cerr << "cfgen generate: no inputs: give scene files/directories or --bench2drive CLIP...\n";
+      return 1;
+    }
+    in = expand_inputs(a.inputs, {".json"});
+    for (const auto& m : in.missing) std::cerr << m << ": error: no such file or directory\n";
+    if (!in.missing.empty()) return 1;
+    if (in.files.empty()) {
+      std::cerr << "cfgen generate: no scene files (*.json) in the inputs\n";
+      return 1;
+    }
+  }
+  std::unique_ptr<io::Bench2DriveConverter> conv;
+  if (from_logs) {
+    conv = make_bench2drive_converter(a.b2d);
+    if (!conv) return 1;
+  }
+
+  // Output: JSONL file, or learner shards.
+  TupleOutput out;
+  std::unique_ptr<AtomicFile> jsonl;
+#ifdef CF_HAVE_EXPORT
+  std::optional<exporting::ExportOptions> ex_opt;
+  std::unique_ptr<exporting::Exporter> exporter;
+  int export_line = 0;
+  if (!a.ex.format.empty()) {
+    std::vector<std::string> fingerprinted = in.files;
+    if (from_logs) {
+      namespace fs = std::filesystem;
+      for (const auto& clip : clips) {
+        std::vector<std::string> frames = expand_inputs({(fs::path(clip) / "anno").string()}, {".json", ".json.gz"}).files;
+        fingerprinted.insert(fingerprinted.end(), frames.begin(), frames.end());
+      }
+      fingerprinted.insert(fingerprinted.end(), a.b2d.maps.begin(), a.b2d.maps.end());
+      if (!a.b2d.routes.empty()) fingerprinted.push_back(a.b2d.routes);
+    }
+    if (!a.thresholds.empty()) fingerprinted.push_back(a.thresholds);
+    auto fps = exporting::fingerprint_inputs(fingerprinted);
+    if (!fps) {
+      for (const auto& d : fps.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
+      return 1;
+    }
+    ex_opt = make_export_options(a.ex, "cfgen generate", a.output, *fps);
+    if (!ex_opt) return 1;
+    auto created = exporting::Exporter::create(*ex_opt);
+    if (!created) {
+      for (const auto& d : created.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
+      return 1;
+    }
+    exporter = std::move(created).value();
+    const std::vector<int> pending = exporter->pending_shards();
+    const int num_shards = ex_opt->shards.num_shards;
+    out.write = [&](const std::string& line) { exporter->add(line, "generate", ++export_line); };
+    out.wanted = [pending, num_shards](const std::string& id) {
+      const int sh = exporting::shard_of(id, num_shards);
+      return std::find(pending.begin(), pending.end(), sh) != pending.end();
+    };
+    out.abort = [] {};  // the exporter keeps nothing of a run that is not finished
+    out.commit = [&]() {
+      auto sum = exporter->finish();
+      for (const auto& d : sum.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
+      if (!sum) {
+        std::cerr << "cfgen generate: nothing exported (" << sum.diagnostics().size() << " problem(s))\n";
+        return 1;
+      }
+      if (!a.quiet) print_export_summary(*ex_opt, *sum, a.ex.format, a.output);
+      return 0;
+    };
+  }
+#endif
+  if (!out.write) {
+    jsonl = std::make_unique<AtomicFile>(a.output);
+    out.write = [&](const std::string& line) {
+      jsonl->write(line);
+      jsonl->write("\n");
+    };
+    out.abort = [&] { jsonl->abort(); };
+    out.commit = [&] {
+      jsonl->commit();
+      return 0;
+    };
   }
 
   const core::Generator gen(opt);
   const unsigned jobs = a.jobs ? a.jobs : std::max(1u, std::thread::hardware_concurrency());
-  AtomicFile out(a.output);
   core::GenerateSummary summary;
-  Progress progress("generate", static_cast<std::int64_t>(in.files.size()), !a.quiet);
+  Progress progress("generate", from_logs ? 0 : static_cast<std::int64_t>(in.files.size()), !a.quiet);
+  std::mutex stderr_mu;  // converter diagnostics come from its own thread
   std::size_t next_index = 0;
   std::int64_t done = 0;
   bool input_errors = false;
 
-  ordered_parallel<std::string, WorkOut>(
-      [&]() -> std::optional<std::string> {
-        if (next_index >= in.files.size()) return std::nullopt;
-        return in.files[next_index++];
-      },
-      [&](std::string& file) {
-        WorkOut w;
-        w.file = file;
-        auto sc = io::read_scene_file(file);
-        if (!sc) {
-          w.diagnostics = sc.diagnostics();
-          w.skip_reason = "invalid scene file";
+  // Logs: the converter runs on its own thread and hands scenes over through a bounded queue.
+  SceneQueue queue(8 * static_cast<std::size_t>(jobs) + 8);
+  std::thread converter;
+  std::exception_ptr converter_error;
+  bool converter_stopped = false;
+  if (from_logs) {
+    converter = std::thread([&] {
+      try {
+        for (const auto& clip : clips) {
+          const bool ok = conv->convert_clip(
+              clip, [&](scene::Scene&& sc) { return queue.push(std::move(sc)); },
+              [&](const Diagnostic& d) {
+                if (d.severity != Severity::kError && !a.b2d.verbose) return;
+                std::lock_guard<std::mutex> lk(stderr_mu);
+                progress.finish();
+                std::cerr << format_diagnostic(d) << "\n";
+              });
+          if (!ok && a.b2d.strict) {
+            converter_stopped = true;
+            break;
+          }
+        }
+      } catch (...) {
+        converter_error = std::current_exception();
+      }
+      queue.close();
+    });
+  }
+  struct JoinConverter {
+    SceneQueue& q;
+    std::thread& t;
+    ~JoinConverter() {
+      q.close();
+      if (t.joinable()) t.join();
+    }
+  } join_converter{queue, converter};
+
+  ordered_parallel<WorkIn, WorkOut>(
+      [&]() -> std::optional<WorkIn> {
+        if (from_logs) {
+          auto sc = queue.pop();
+          if (!sc) return std::nullopt;
+          WorkIn w;
+          w.file = sc->id;
+          w.scene = std::move(*sc);
           return w;
         }
-        w.tuples = gen.run(*sc);
+        if (next_index >= in.files.size()) return std::nullopt;
+        return WorkIn{in.files[next_index++], std::nullopt};
+      },
+      [&](WorkIn& item) {
+        WorkOut w;
+        w.file = item.file;
+        if (!item.scene) {
+          auto sc = io::read_scene_file(item.file);
+          if (!sc) {
+            w.diagnostics = sc.diagnostics();
+            w.skip_reason = "invalid scene file";
+            return w;
+          }
+          item.scene = std::move(sc).value();
+        }
+        if (!out.wanted(item.scene->id)) {
+          w.other_shard = true;
+          return w;
+        }
+        w.tuples = gen.run(*item.scene);
         return w;
       },
       [&](WorkOut& w) {
         ++done;
-        if (!w.tuples) {
+        if (w.other_shard) {
+          ++summary.scenes_other_shards;
+        } else if (!w.tuples) {
+          std::lock_guard<std::mutex> lk(stderr_mu);
+          progress.finish();
           for (const auto& d : w.diagnostics) std::cerr << format_diagnostic(d) << "\n";
           ++summary.scenes_skipped;
           ++summary.skipped_by_reason[w.skip_reason];
           input_errors = true;
         } else {
           summary.add(*w.tuples);
-          for (const auto& t : w.tuples->tuples) {
-            out.write(t.json);
-            out.write("\n");
-          }
+          for (const auto& t : w.tuples->tuples) out.write(t.json);
         }
+        std::lock_guard<std::mutex> lk(stderr_mu);
         progress.update(done, std::to_string(summary.tuples) + " tuples");
       },
       jobs);
+  queue.close();
+  if (converter.joinable()) converter.join();
+  if (converter_error) std::rethrow_exception(converter_error);
   progress.finish();
 
-  if (input_errors && !a.skip_invalid) {
+  std::int64_t error_inputs = summary.scenes_skipped;  // native: every skipped scene file is invalid
+  if (from_logs) {
+    const auto& st = conv->stats();
+    for (const auto& [reason, n] : st.skipped) {
+      summary.scenes_skipped += n;
+      summary.skipped_by_reason["bench2drive " + reason] += n;
+    }
+    if (st.errors > 0) input_errors = true;
+    error_inputs = st.errors;
+    if (!a.quiet) {
+      std::lock_guard<std::mutex> lk(stderr_mu);
+      std::cerr << "bench2drive: " << st.clips << " clip(s), " << st.frames_read << " frames read, "
+                << st.decision_frames << " decision frames, " << st.converted << " converted, " << st.errors
+                << " error(s), " << st.warnings << " warning(s)" << (a.b2d.verbose || !st.warnings ? "" : " (-v prints them)")
+                << "\n";
+      for (const auto& [k, v] : st.bad_frames) std::cerr << "  bad frames (" << k << "): " << v << "\n";
+      if (converter_stopped) std::cerr << "  stopped at the first bad frame (--strict)\n";
+    }
+  }
+
+  if ((input_errors && !a.skip_invalid) || converter_stopped) {
     out.abort();
-    std::cerr << "cfgen generate: " << summary.scenes_skipped
-              << " invalid scene file(s); nothing written (use --skip-invalid to skip and count them)\n";
+    std::cerr << "cfgen generate: " << error_inputs << (from_logs ? " error(s) in the clips" : " invalid scene file(s)")
+              << "; nothing written"
+              << (converter_stopped ? " (--strict)" : " (use --skip-invalid to skip and count them)") << "\n";
     return 1;
   }
-  out.commit();
+  const int rc = out.commit();
+  if (rc != 0) return rc;
   if (!a.summary_json.empty()) write_file_atomic(a.summary_json, summary.to_json() + "\n");
   if (a.json)
     std::cout << summary.to_json() << "\n";
@@ -173,19 +409,31 @@ void add_generate_command(CLI::App& app, int& exit_code) {
       "generate",
       "Generate counterfactual, executability-labelled instruction-action tuples (MALT-Drive Algorithm 1) from "
       "scenes, one canonical tuple per JSONL line (schemas/tuple.schema.json).");
-  sub->add_option("scenes", args->inputs, "Scene files (cfgen.scene JSON) or directories (searched recursively)")
+  sub->add_option("scenes", args->inputs, "Scene files (cfgen.scene JSON) or directories (searched recursively)");
+  sub->add_option("-o,--output", args->output,
+                  "Output tuples file (.jsonl), written atomically; with --format, the output directory of the shards")
       ->required();
-  sub->add_option("-o,--output", args->output, "Output tuples file (.jsonl), written atomically")->required();
   sub->add_option("-j,--jobs", args->jobs, "Worker threads (default: all cores); output is identical for any value");
   sub->add_option("--thresholds", args->thresholds, "Thresholds JSON (schemas/thresholds.schema.json); default: paper values");
   sub->add_option("--classes", args->classes, "Only these counterfactual classes (ids or numbers 1-30, see `cfgen library`)")
       ->delimiter(',');
   sub->add_flag("--no-reference", args->no_reference, "Do not emit the expert (reference) tuple");
   sub->add_flag("--skip-invalid", args->skip_invalid,
-                "Skip invalid scene files (reported and counted) instead of failing without output");
+                "Skip invalid scene files / bad log frames (reported and counted) instead of failing without output");
   sub->add_option("--summary-json", args->summary_json, "Also write the summary as JSON to this file");
   sub->add_flag("--json", args->json, "Print the summary as JSON on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary text");
+  // Logs instead of native scenes (docs/bench2drive.md).
+  sub->add_option("--bench2drive", args->b2d.clips,
+                  "Generate from Bench2Drive clip folders (or folders of clips) instead of scene files; converted on "
+                  "the fly, one scene per decision time (see `cfgen convert`)");
+  add_bench2drive_options(sub, args->b2d);
+#ifdef CF_HAVE_EXPORT
+  // Learner shards directly (docs/export.md).
+  add_export_options(sub, args->ex,
+                     "Write learner shards instead of one JSONL: internvl | webdataset | llava | jsonl (-o is then a "
+                     "directory; see `cfgen export`)");
+#endif
   sub->callback([args, &exit_code] { exit_code = run_generate(*args); });
 }
 

@@ -18,7 +18,7 @@ class Progress {
   void update(std::int64_t done, const std::string& extra = "") {
     if (!enabled_) return;
     const auto now = Clock::now();
-    if (done < total_ && now - last_ < std::chrono::milliseconds(100)) return;
+    if ((total_ <= 0 || done < total_) && now - last_ < std::chrono::milliseconds(100)) return;
     last_ = now;
     const double secs = std::chrono::duration<double>(now - start_).count();
     const double rate = secs > 0 ? static_cast<double>(done) / secs : 0.0;

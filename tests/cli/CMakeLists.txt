@@ -3,10 +3,14 @@ set(CF_CLI_TEST_SOURCES
   test_cmd_validate.cpp
   test_cmd_info.cpp
   test_cmd_generate.cpp
+  test_cmd_generate_inputs.cpp
 )
 add_executable(test_cli ${CF_CLI_TEST_SOURCES})
 target_link_libraries(test_cli PRIVATE cf_test_support nlohmann_json::nlohmann_json)
 target_compile_definitions(test_cli PRIVATE CF_CFGEN_BIN="$<TARGET_FILE:cfgen>")
 add_dependencies(test_cli cfgen)
+if(TARGET cf::export)
+  target_compile_definitions(test_cli PRIVATE CF_TEST_HAVE_EXPORT=1)
+endif()
 cf_set_warnings(test_cli)
 gtest_discover_tests(test_cli)

@@ -16,10 +16,11 @@ target_compile_definitions(test_export PRIVATE CF_PYTHON3="/usr/bin/python3"
 cf_set_warnings(test_export)
 gtest_discover_tests(test_export)
 
-# Real single-node Slurm (slurmctld, slurmd, munge) running a 4-task `cfgen export` array.
+# Real single-node Slurm (slurmctld, slurmd, munge) running a 4-task `cfgen generate --format` array over
+# the example scenes.
 if(TARGET cfgen)
   add_test(NAME slurm_export_array
     COMMAND bash ${PROJECT_SOURCE_DIR}/tests/slurm/test_slurm_export.sh $<TARGET_FILE:cfgen>
-            ${PROJECT_SOURCE_DIR}/tests/data/export/tuples.jsonl)
+            ${PROJECT_SOURCE_DIR}/examples/scenes)
   set_tests_properties(slurm_export_array PROPERTIES LABELS slurm TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()

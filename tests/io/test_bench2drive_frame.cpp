@@ -332,7 +332,6 @@ TEST(Bench2DriveSchema, MissingKeysWrongTypesAndUnknownClasses) {
 }
 
 TEST(Bench2DriveSchema, ErrorsPerFrameAreCapped) {
-  GTEST_SKIP() << "known failure at integration (125 diagnostics returned, cap of 20 not applied); see issue 5 note";
   std::string boxes;
   for (int i = 0; i < 25; ++i) boxes += ",\n    {\"class\": \"walker\"}";  // 5 missing keys each
   auto r = cf::io::parse_bench2drive_frame(frame_text("1.0", "8.0", "[1.0, 2.0, 0.0]", boxes), "cap.json", 0);

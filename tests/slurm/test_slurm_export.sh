@@ -1,15 +1,15 @@
 #!/bin/bash
 # CI test (ctest label "slurm"): a real single-node Slurm (munged, slurmctld, slurmd on localhost, scratch
 # slurm.conf selected with SLURM_CONF, nothing under /etc/slurm touched) runs examples/slurm/ as a 4-task
-# `cfgen export` array with task 2 made to fail once; the afterok merge must never run; `cfgen shards verify`
+# `cfgen generate --format internvl` array over the example scenes with task 2 made to fail once; the afterok merge must never run; `cfgen shards verify`
 # must name --array=2; the resubmitted index and a second merge complete; the merged directory must equal a
 # single-process run byte for byte. Every daemon this script starts is stopped by PID in an EXIT trap.
 #
-# Usage: test_slurm_export.sh CFGEN TUPLES.jsonl
+# Usage: test_slurm_export.sh CFGEN SCENES_DIR
 # Exit 0 pass, 1 fail, 77 skipped (not root, or slurm/munge not installed: run scripts/install-deps.sh).
 set -euo pipefail
 CFGEN="$(readlink -f "$1")"
-TUPLES="$(readlink -f "$2")"
+SCENES="$(readlink -f "$2")"
 REPO="$(cd "$(dirname "$0")/../.." && pwd)"
 NUM_SHARDS=4
 
@@ -91,13 +91,13 @@ timeout 30 bash -c 'until [ "$(sinfo -h -o %T 2>/dev/null)" = idle ]; do sleep 0
   fail "the node did not become idle within 30 s (sinfo: $(sinfo -h -o %T 2>&1))"
 echo "slurm up: $(sinfo -h -o '%P %T %c')"
 
-# The job: examples/slurm/export_array.sbatch, with task 2 failing while FAIL_ONCE is set.
+# The job: examples/slurm/generate_array.sbatch, with task 2 failing while FAIL_ONCE is set.
 cat > "$D/job.sh" <<JOB
 #!/bin/bash
 if [ -n "\${FAIL_ONCE:-}" ] && [ "\$SLURM_ARRAY_TASK_ID" = 2 ]; then echo "task 2: injected failure"; exit 3; fi
-exec bash "$REPO/examples/slurm/export_array.sbatch"
+exec bash "$REPO/examples/slurm/generate_array.sbatch"
 JOB
-common="NUM_SHARDS=$NUM_SHARDS,TUPLES=$TUPLES,OUT=$D/slurm,CFGEN=$CFGEN"
+common="NUM_SHARDS=$NUM_SHARDS,SCENES=$SCENES,OUT=$D/slurm,CFGEN=$CFGEN"
 
 wait_gone() {  # job id: wait until it left the queue
   timeout 120 bash -c "while [ -n \"\$(squeue -h -j $1 2>/dev/null)\" ]; do sleep 0.5; done" || fail "job $1 still queued after 120 s"
@@ -132,7 +132,7 @@ echo "array $a2: $(job_state "$a2")  merge $m2: $(job_state "$m2")"
 "$CFGEN" shards verify -q "$D/slurm" || fail "verify after the resubmission"
 
 # Single-process reference: every shard written by one process, then merged.
-"$CFGEN" export "$TUPLES" -o "$D/single" --num-shards $NUM_SHARDS --no-env -q
+"$CFGEN" generate "$SCENES" --format internvl -o "$D/single" --num-shards $NUM_SHARDS --no-env -q
 "$CFGEN" shards merge -q "$D/single"
 diff -r "$D/slurm" "$D/single" || fail "the Slurm run differs from the single-process run"
 n=$(find "$D/slurm" -type f | wc -l)

@@ -326,6 +326,7 @@ std::string GenerateSummary::to_json() const {
     return s + "}";
   };
   return "{\"scenes_read\":" + std::to_string(scenes_read) + ",\"scenes_skipped\":" + std::to_string(scenes_skipped) +
+         ",\"scenes_other_shards\":" + std::to_string(scenes_other_shards) +
          ",\"skipped_by_reason\":" + map_json(skipped_by_reason) + ",\"tuples\":" + std::to_string(tuples) +
          ",\"reference_tuples\":" + std::to_string(reference_tuples) + ",\"executable\":" + std::to_string(executable) +
          ",\"executable_ratio\":" + format_number(executable_ratio()) +

@@ -69,6 +69,8 @@ class Generator {
 struct GenerateSummary {
   std::int64_t scenes_read = 0;
   std::int64_t scenes_skipped = 0;
+  /// Scenes read but left to other workers (`generate --format` with a shard selection: not this shard).
+  std::int64_t scenes_other_shards = 0;
   std::int64_t tuples = 0;
   std::int64_t reference_tuples = 0;
   std::int64_t executable = 0;
