@@ -46,4 +46,19 @@ inline Run run_cfgen(const std::string& args) {
 
 inline std::string repo(const std::string& rel) { return std::string(CF_REPO_DIR) + "/" + rel; }
 
+/// The bytes of a file ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// `name` inside a per-process scratch directory `<tmp>/<prefix>_<pid>` (created).
+inline std::filesystem::path scratch(const std::string& prefix, const std::string& name) {
+  auto d = std::filesystem::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(d);
+  return d / name;
+}
+
 }  // namespace cf::cli::testing

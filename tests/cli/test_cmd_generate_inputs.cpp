@@ -15,19 +15,10 @@
 namespace fs = std::filesystem;
 using cf::cli::testing::repo;
 using cf::cli::testing::run_cfgen;
+using cf::cli::testing::slurp;
 
 namespace {
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-fs::path tmp(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("cfgen_geninputs_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d / name;
-}
+fs::path tmp(const std::string& name) { return cf::cli::testing::scratch("cfgen_geninputs", name); }
 std::vector<nlohmann::json> lines_of(const std::string& text) {
   std::vector<nlohmann::json> out;
   std::istringstream in(text);
