@@ -12,32 +12,15 @@
 #include <sstream>
 #include <string>
 
+#include "run_cfgen.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CmdRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-CmdRun cfgen(const std::string& args) {
-  const fs::path err = fs::temp_directory_path() / ("cf_test_cmd_synth_err_" + std::to_string(::getpid()));
-  const std::string cmd = std::string("\"") + CF_CFGEN_BIN + "\" " + args + " 2>\"" + err.string() + "\"";
-  CmdRun r;
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  std::ifstream e(err);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  fs::remove(err);
-  return r;
-}
+using CmdRun = cf::cli::testing::Run;
+using cf::cli::testing::slurp;
+CmdRun cfgen(const std::string& args) { return cf::cli::testing::run_cfgen(args); }
 
 std::map<std::string, std::string> read_dir(const fs::path& d) {
   std::map<std::string, std::string> out;
@@ -48,13 +31,6 @@ std::map<std::string, std::string> read_dir(const fs::path& d) {
     out[e.path().filename().string()] = ss.str();
   }
   return out;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 class CmdSynth : public ::testing::Test {
@@ -118,6 +94,31 @@ TEST_F(CmdSynth, HelpAndErrors) {
   EXPECT_EQ(ego.exit_code, 1);
   EXPECT_NE(ego.err.find("unknown ego id 'nobody'"), std::string::npos) << ego.err;
   EXPECT_TRUE(!fs::exists(dir_ / "e") || fs::is_empty(dir_ / "e"));  // no partial output
+}
+
+// Every kind of network the command takes: generated spider, a SUMO .net.xml (../shared/data/sumo-grid) and
+// OpenDRIVE maps imported with netconvert (the esmini samples; e6mini is a road whose every edge is a fringe
+// edge, where randomTrips needs --allow-fringe). The scenes validate and generate labels them.
+TEST_F(CmdSynth, EveryNetworkKindGivesValidScenes) {
+  const std::string shared = CF_SHARED_DIR;
+  const std::vector<std::pair<std::string, std::string>> nets{
+      {"spider", "spider"},
+      {"sumo_grid", shared + "/data/sumo-grid/grid.net.xml"},
+      {"fabriksgatan", shared + "/data/esmini/resources/xodr/fabriksgatan.xodr"},
+      {"e6mini", shared + "/data/esmini/resources/xodr/e6mini.xodr"}};
+  for (const auto& [name, net] : nets) {
+    const fs::path out = dir_ / name;
+    const CmdRun r = cfgen("synth --net \"" + net + "\" --seed 5 --scenes 2 --json -q -o \"" + out.string() +
+                           "\" --then-generate \"" + (dir_ / (name + ".jsonl")).string() + "\"");
+    ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j.at("scenes").get<int>(), 2) << name;
+    EXPECT_EQ(read_dir(out).size(), 2u) << name;
+    EXPECT_EQ(j.at("generate").at("scenes_read").get<int>(), 2) << name;
+    EXPECT_GT(j.at("generate").at("tuples").get<int>(), 2) << name;  // more than the reference tuples
+    const CmdRun v = cfgen("validate \"" + out.string() + "\"");
+    EXPECT_EQ(v.exit_code, 0) << name << ": " << v.out << v.err;
+  }
 }
 
 }  // namespace

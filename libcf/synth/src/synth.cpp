@@ -316,17 +316,30 @@ class Synthesis {
     const std::string rt = sumo_home_ + "/tools/randomTrips.py";
     const std::string end = fmt_num(demand_s_);
     auto seed = [&](int k) { return std::to_string((o_.seed * 3 + static_cast<std::uint64_t>(k)) % 2147483647); };
-    if (auto d = tool({python_, rt, "-n", net_path_, "-a", "vtypes.add.xml", "-o", "veh.trips.xml", "-r", "veh.rou.xml",
-                       "-b", "0", "-e", end, "-p", fmt_num(0.8 / o_.density), "--fringe-factor", "5", "--min-distance",
-                       fmt_num(min_dist), "--seed", seed(0), "--prefix", "veh", "--trip-attributes",
-                       "type=\"vmix\" departLane=\"best\" departSpeed=\"max\"", "--validate"},
-                      "trips_veh.log", "randomTrips.py (vehicles)");
+    // A network whose every edge is a fringe edge (a single road, a ring without entries) has no valid
+    // origin/destination under randomTrips' default; it then says so and suggests --allow-fringe: retry once.
+    auto run_trips = [&](std::vector<std::string> args, const std::string& log, const std::string& what) {
+      auto d = tool(args, log, what);
+      const bool fringe = std::any_of(d.begin(), d.end(), [](const Diagnostic& x) {
+        return x.message.find("--allow-fringe") != std::string::npos;
+      });
+      if (fringe) {
+        args.push_back("--allow-fringe");
+        d = tool(args, log, what + " with --allow-fringe");
+      }
+      return d;
+    };
+    if (auto d = run_trips({python_, rt, "-n", net_path_, "-a", "vtypes.add.xml", "-o", "veh.trips.xml", "-r",
+                            "veh.rou.xml", "-b", "0", "-e", end, "-p", fmt_num(0.8 / o_.density), "--fringe-factor", "5",
+                            "--min-distance", fmt_num(min_dist), "--seed", seed(0), "--prefix", "veh",
+                            "--trip-attributes", "type=\"vmix\" departLane=\"best\" departSpeed=\"max\"", "--validate"},
+                           "trips_veh.log", "randomTrips.py (vehicles)");
         !d.empty())
       return d;
     route_files_ = {"veh.rou.xml"};
     if (o_.cyclists && bikes) {
       // --vehicle-class adds SUMO's standard bicycle vType to the route file (and excludes a type attribute).
-      if (auto d = tool({python_, rt, "-n", net_path_, "-o", "bike.trips.xml", "-r", "bike.rou.xml", "-b", "0", "-e",
+      if (auto d = run_trips({python_, rt, "-n", net_path_, "-o", "bike.trips.xml", "-r", "bike.rou.xml", "-b", "0", "-e",
                          end, "-p", fmt_num(5.0 / o_.density), "--vehicle-class", "bicycle", "--min-distance",
                          fmt_num(min_dist / 2), "--seed", seed(1), "--prefix", "bike", "--trip-attributes",
                          "departLane=\"best\"", "--validate"},
