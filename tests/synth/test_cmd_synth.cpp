@@ -118,7 +118,37 @@ TEST_F(CmdSynth, EveryNetworkKindGivesValidScenes) {
     EXPECT_GT(j.at("generate").at("tuples").get<int>(), 2) << name;  // more than the reference tuples
     const CmdRun v = cfgen("validate \"" + out.string() + "\"");
     EXPECT_EQ(v.exit_code, 0) << name << ": " << v.out << v.err;
+    const bool from_xodr = net.size() > 5 && net.substr(net.size() - 5) == ".xodr";
+    EXPECT_EQ(j.at("xodr_marked_lanes").get<int>() > 0, from_xodr) << name;
   }
+}
+
+// netconvert drops OpenDRIVE road marks; synth joins them back by origId. fabriksgatan's roads have a
+// "broken" centre-lane road mark between driving lanes 1 and -1 (and no mark elsewhere), so the left
+// boundary of every imported driving lane is dashed - SUMO's own rule (opposite edges) would say solid.
+TEST_F(CmdSynth, OpenDriveRoadMarksAreJoinedByOriginalId) {
+  const std::string xodr = std::string(CF_SHARED_DIR) + "/data/esmini/resources/xodr/fabriksgatan.xodr";
+  const CmdRun r = cfgen("synth --net \"" + xodr + "\" --seed 2 --scenes 1 -q -o \"" + (dir_ / "f").string() + "\"");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto files = read_dir(dir_ / "f");
+  ASSERT_EQ(files.size(), 1u);
+  const auto sc = nlohmann::json::parse(files.begin()->second);
+  // lane id -> origId, from the scene's meta.
+  std::map<std::string, std::string> orig;
+  std::istringstream m(sc.at("meta").at("sumo.orig_ids").get<std::string>());
+  for (std::string kv; std::getline(m, kv, ';');) orig[kv.substr(0, kv.find('='))] = kv.substr(kv.find('=') + 1);
+  int driving = 0;
+  for (const auto& l : sc.at("map").at("lanes")) {
+    const std::string id = l.at("id");
+    if (id[0] == ':' || l.at("type") != "driving") continue;
+    ASSERT_TRUE(orig.count(id)) << id;
+    const std::string o = orig[id];
+    EXPECT_TRUE(o.size() > 2 && (o.substr(o.size() - 2) == "_1" || o.substr(o.size() - 3) == "_-1")) << id << "=" << o;
+    EXPECT_EQ(l.at("left").at("marking"), "dashed") << id << "=" << o;
+    EXPECT_EQ(l.at("right").at("marking"), "road_edge") << id << "=" << o;  // the curb to the sidewalk
+    ++driving;
+  }
+  EXPECT_GT(driving, 0);
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "map_builder.hpp"
+#include "xodr_marks.hpp"
 #include "process.hpp"
 #include "sumo_net.hpp"
 
@@ -184,6 +185,11 @@ class Synthesis {
     if (!net) return net.diagnostics();
     net_ = std::move(net).value();
     pm_ = detail::prepare_map(net_);
+    if (o_.net == NetSource::kOpenDrive) {
+      auto joined = detail::join_opendrive_markings(pm_, o_.net_file, o_.net_file);
+      if (!joined) return joined.diagnostics();
+      summary_.xodr_marked_lanes = *joined;
+    }
     summary_.net_name = net_name_;
     summary_.lanes = static_cast<int>(net_.lanes.size());
     summary_.traffic_lights = static_cast<int>(net_.tl_ids.size());

@@ -73,6 +73,7 @@ struct SynthSummary {
   int pedestrians = 0;
   int lanes = 0;                   ///< lanes of the whole network
   int traffic_lights = 0;
+  int xodr_marked_lanes = 0;       ///< .xodr input: lanes whose markings come from the file's road marks
   std::vector<Diagnostic> warnings;  ///< e.g. fewer scenes than requested
 };
 
