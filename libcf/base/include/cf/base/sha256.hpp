@@ -1,9 +1,12 @@
 #pragma once
-// SHA-256 (FIPS 180-4), the one implementation shared by every module (thresholds digest, map cache keys,
-// shard manifests); no external crypto dependency.
+// SHA-256 (FIPS 180-4 section 6.2), the one implementation shared by every module (thresholds digest, map
+// cache keys, shard manifests and the scene-to-shard hash); incremental, so files of any size stream through;
+// no external crypto dependency.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 
@@ -24,37 +27,77 @@ constexpr std::uint32_t rotr32(std::uint32_t x, int n) { return (x >> n) | (x <<
 
 }  // namespace detail
 
-inline std::string sha256_hex(std::string_view bytes) {
-  std::array<std::uint32_t, 8> h = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                    0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
-  std::string msg(bytes);
-  const std::uint64_t bit_len = static_cast<std::uint64_t>(bytes.size()) * 8;
-  msg.push_back(static_cast<char>(0x80));
-  while (msg.size() % 64 != 56) msg.push_back('\0');
-  for (int i = 7; i >= 0; --i) msg.push_back(static_cast<char>((bit_len >> (8 * i)) & 0xff));
+/// Incremental SHA-256. `update` any number of times, then `digest` once (the object is then spent).
+class Sha256 {
+ public:
+  Sha256() = default;
 
-  for (std::size_t off = 0; off < msg.size(); off += 64) {
-    std::array<std::uint32_t, 64> w{};
-    for (int i = 0; i < 16; ++i) {
-      w[i] = (std::uint32_t(static_cast<unsigned char>(msg[off + 4 * i])) << 24) |
-             (std::uint32_t(static_cast<unsigned char>(msg[off + 4 * i + 1])) << 16) |
-             (std::uint32_t(static_cast<unsigned char>(msg[off + 4 * i + 2])) << 8) |
-             std::uint32_t(static_cast<unsigned char>(msg[off + 4 * i + 3]));
+  void update(std::string_view bytes) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(bytes.data());
+    std::size_t n = bytes.size();
+    total_ += n;
+    if (buf_len_) {
+      const std::size_t take = std::min(n, 64 - buf_len_);
+      std::memcpy(buf_.data() + buf_len_, p, take);
+      buf_len_ += take;
+      p += take;
+      n -= take;
+      if (buf_len_ < 64) return;
+      block(buf_.data());
+      buf_len_ = 0;
     }
+    for (; n >= 64; p += 64, n -= 64) block(p);
+    if (n) {
+      std::memcpy(buf_.data(), p, n);
+      buf_len_ = n;
+    }
+  }
+
+  /// The 32-byte digest. Precondition: called once.
+  std::array<std::uint8_t, 32> digest() {
+    const std::uint64_t bits = total_ * 8;
+    std::uint8_t pad[72] = {0x80};
+    const std::size_t pad_len = (buf_len_ < 56 ? 56 - buf_len_ : 120 - buf_len_);
+    for (int i = 0; i < 8; ++i) pad[pad_len + i] = static_cast<std::uint8_t>(bits >> (56 - 8 * i));
+    update(std::string_view(reinterpret_cast<const char*>(pad), pad_len + 8));
+    std::array<std::uint8_t, 32> out{};
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 4; ++j) out[4 * i + j] = static_cast<std::uint8_t>(h_[i] >> (24 - 8 * j));
+    return out;
+  }
+
+  /// Lower-case hex of `digest()`.
+  std::string hex_digest() {
+    static const char* kHex = "0123456789abcdef";
+    std::string s;
+    for (std::uint8_t b : digest()) {
+      s += kHex[b >> 4];
+      s += kHex[b & 15];
+    }
+    return s;
+  }
+
+ private:
+  void block(const std::uint8_t* p) {
+    using detail::rotr32;
+    std::array<std::uint32_t, 64> w{};
+    for (int i = 0; i < 16; ++i)
+      w[i] = (std::uint32_t(p[4 * i]) << 24) | (std::uint32_t(p[4 * i + 1]) << 16) |
+             (std::uint32_t(p[4 * i + 2]) << 8) | std::uint32_t(p[4 * i + 3]);
     for (int i = 16; i < 64; ++i) {
-      const std::uint32_t s0 = detail::rotr32(w[i - 15], 7) ^ detail::rotr32(w[i - 15], 18) ^ (w[i - 15] >> 3);
-      const std::uint32_t s1 = detail::rotr32(w[i - 2], 17) ^ detail::rotr32(w[i - 2], 19) ^ (w[i - 2] >> 10);
+      const std::uint32_t s0 = rotr32(w[i - 15], 7) ^ rotr32(w[i - 15], 18) ^ (w[i - 15] >> 3);
+      const std::uint32_t s1 = rotr32(w[i - 2], 17) ^ rotr32(w[i - 2], 19) ^ (w[i - 2] >> 10);
       w[i] = w[i - 16] + s0 + w[i - 7] + s1;
     }
-    auto [a, b, c, d, e, f, g, hh] = h;
+    std::uint32_t a = h_[0], b = h_[1], c = h_[2], d = h_[3], e = h_[4], f = h_[5], g = h_[6], h = h_[7];
     for (int i = 0; i < 64; ++i) {
-      const std::uint32_t s1 = detail::rotr32(e, 6) ^ detail::rotr32(e, 11) ^ detail::rotr32(e, 25);
+      const std::uint32_t s1 = rotr32(e, 6) ^ rotr32(e, 11) ^ rotr32(e, 25);
       const std::uint32_t ch = (e & f) ^ (~e & g);
-      const std::uint32_t t1 = hh + s1 + ch + detail::kSha256K[i] + w[i];
-      const std::uint32_t s0 = detail::rotr32(a, 2) ^ detail::rotr32(a, 13) ^ detail::rotr32(a, 22);
+      const std::uint32_t t1 = h + s1 + ch + detail::kSha256K[i] + w[i];
+      const std::uint32_t s0 = rotr32(a, 2) ^ rotr32(a, 13) ^ rotr32(a, 22);
       const std::uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
       const std::uint32_t t2 = s0 + maj;
-      hh = g;
+      h = g;
       g = f;
       f = e;
       e = d + t1;
@@ -63,13 +106,28 @@ inline std::string sha256_hex(std::string_view bytes) {
       b = a;
       a = t1 + t2;
     }
-    h[0] += a; h[1] += b; h[2] += c; h[3] += d; h[4] += e; h[5] += f; h[6] += g; h[7] += hh;
+    h_[0] += a;
+    h_[1] += b;
+    h_[2] += c;
+    h_[3] += d;
+    h_[4] += e;
+    h_[5] += f;
+    h_[6] += g;
+    h_[7] += h;
   }
-  static const char* kHex = "0123456789abcdef";
-  std::string out;
-  for (const std::uint32_t v : h)
-    for (int i = 28; i >= 0; i -= 4) out.push_back(kHex[(v >> i) & 0xf]);
-  return out;
+
+  std::array<std::uint32_t, 8> h_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+                                  0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+  std::array<std::uint8_t, 64> buf_{};
+  std::size_t buf_len_ = 0;
+  std::uint64_t total_ = 0;
+};
+
+/// Lower-case hex SHA-256 of a byte string.
+inline std::string sha256_hex(std::string_view bytes) {
+  Sha256 h;
+  h.update(bytes);
+  return h.hex_digest();
 }
 
 }  // namespace cf
