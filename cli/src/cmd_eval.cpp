@@ -1,6 +1,7 @@
 // cfgen eval: IAC-F1 (MALT-Drive eq. 24-25), Table 12 executability-threshold analysis, Section 4.4
 // controlled-space coverage and, with --scenes, rule violations of executed predictions.
-// Exit codes: 0 ok, 1 input diagnostics (the report covers the valid lines), 2 internal error.
+// Exit codes: 0 ok, 1 input diagnostics (no report: a score over part of the input would look like the whole
+// input's; --skip-invalid scores the valid lines and exits 0), 2 internal error.
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -26,6 +27,7 @@ struct EvalArgs {
   bool json = false;
   std::string scenes;
   std::string thresholds;
+  bool skip_invalid = false;
 };
 
 int run_eval(const EvalArgs& a) {
@@ -63,6 +65,13 @@ int run_eval(const EvalArgs& a) {
   std::vector<core::EvalPair> pairs;
   core::EvalReport rep = core::evaluate(tf.tuples, pf.predictions, opt, diags, &pairs);
   for (const auto& d : diags) std::cerr << format_diagnostic(d) << "\n";
+  const std::int64_t refused = pf.lines_invalid + tf.lines_invalid + static_cast<std::int64_t>(diags.size());
+  if (refused > 0 && !a.skip_invalid) {
+    std::cerr << "cfgen eval: " << refused
+              << " input line(s) refused (see the diagnostics above); no report (fix the inputs, or pass "
+                 "--skip-invalid to score the valid lines only)\n";
+    return 1;
+  }
 
   if (!a.scenes.empty()) {
     std::set<std::string> wanted;
@@ -97,9 +106,9 @@ int run_eval(const EvalArgs& a) {
     std::cout << core::eval_report_json(rep) << "\n";
   else
     std::cout << core::eval_report_text(rep);
-  const bool input_errors = pf.lines_invalid > 0 || tf.lines_invalid > 0 || !diags.empty();
-  if (input_errors) std::cerr << "cfgen eval: some input lines were refused (see the diagnostics above)\n";
-  return input_errors ? 1 : 0;
+  if (refused > 0)
+    std::cerr << "cfgen eval: " << refused << " input line(s) refused and not scored (--skip-invalid)\n";
+  return 0;
 }
 
 }  // namespace
@@ -127,6 +136,9 @@ void add_eval_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--json", args->json, "Print the report as JSON");
   sub->add_option("--scenes", args->scenes, "Directory of native scenes: rule-check every executed prediction");
   sub->add_option("--thresholds", args->thresholds, "Rule thresholds for --scenes (default: paper values)");
+  sub->add_flag("--skip-invalid", args->skip_invalid,
+                "Score the valid lines when some are refused (diagnostics are still printed; exit 0); default: "
+                "no report and exit 1");
   sub->callback([args, &exit_code] { exit_code = run_eval(*args); });
 }
 

@@ -3,9 +3,17 @@ set(CF_CLI_TEST_SOURCES
   test_cmd_validate.cpp
   test_cmd_info.cpp
   test_cmd_generate.cpp
+  test_cmd_audit.cpp
+  test_cmd_eval.cpp
+  test_cmd_render.cpp
 )
 add_executable(test_cli ${CF_CLI_TEST_SOURCES})
 target_link_libraries(test_cli PRIVATE cf_test_support nlohmann_json::nlohmann_json)
+# test_cmd_eval: instruction-side labels of the reference tuples (core::instruction_side_labels);
+# test_cmd_render: decodes the PNGs cfgen writes with OpenCV itself.
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
+target_link_libraries(test_cli PRIVATE cf::core opencv_core opencv_imgcodecs)
+target_include_directories(test_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_cli PRIVATE CF_CFGEN_BIN="$<TARGET_FILE:cfgen>")
 add_dependencies(test_cli cfgen)
 cf_set_warnings(test_cli)
