@@ -101,14 +101,19 @@ int run_audit(const AuditArgs& a) {
       std::cerr << a.render_dir << ": error: cannot create directory: " << ec.message() << "\n";
       return 1;
     }
+    std::set<std::string> used;  // tuple ids that differ only in unsafe characters get a ~N suffix
     for (const auto& d : report.disagreeing) {
       auto it = scenes.scenes.find(d.scene_id);
       if (it == scenes.scenes.end()) continue;
       const core::TupleRecord* t = by_id.at(d.tuple_id);
       render::RenderOptions opt;
       opt.title = d.tuple_id + " (disagreement)";
-      write_png((std::filesystem::path(a.render_dir) / (safe_file_name(d.tuple_id) + ".png")).string(),
-                render::render_scene(it->second, tuple_overlays({t}), opt));
+      std::string name = safe_file_name(d.tuple_id);
+      for (int k = 2; used.count(name); ++k) name = safe_file_name(d.tuple_id) + "~" + std::to_string(k);
+      used.insert(name);
+      if (!write_png_checked((std::filesystem::path(a.render_dir) / (name + ".png")).string(),
+                             render::render_scene(it->second, tuple_overlays({t}), opt)))
+        return 1;
     }
   }
 

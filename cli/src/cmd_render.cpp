@@ -28,16 +28,7 @@ struct RenderArgs {
   bool json = false;
 };
 
-/// Writes the PNG; false (with a diagnostic) when the file cannot be written.
-bool write_output(const std::string& path, const render::Image& img) {
-  try {
-    write_png(path, img);
-  } catch (const std::exception& e) {
-    std::cerr << path << ": error: cannot write the picture: " << e.what() << "\n";
-    return false;
-  }
-  return true;
-}
+bool write_output(const std::string& path, const render::Image& img) { return write_png_checked(path, img); }
 
 nlohmann::ordered_json overlay_counts(const std::vector<render::PathOverlay>& overlays) {
   nlohmann::ordered_json j = {{"executable", 0}, {"rejected", 0}, {"reference", 0}, {"fallback", 0}};

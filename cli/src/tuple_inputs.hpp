@@ -136,6 +136,17 @@ inline void write_png(const std::string& path, const render::Image& img) {
   write_file_atomic(path, render::encode_png(img));
 }
 
+/// Writes the PNG; false (with a diagnostic naming the file) when it cannot be written.
+inline bool write_png_checked(const std::string& path, const render::Image& img) {
+  try {
+    write_png(path, img);
+  } catch (const std::exception& e) {
+    std::cerr << path << ": error: cannot write the picture: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
 /// A file-name-safe form of a tuple id.
 inline std::string safe_file_name(const std::string& s) {
   std::string out;

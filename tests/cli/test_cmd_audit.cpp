@@ -291,7 +291,7 @@ TEST(CmdAudit, TamperedTuplesAreRefusedOneDiagnosticPerLine) {
   const CliRun r = run_cfgen("audit " + file.string() + " --json");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   const std::string f = file.string();
-  EXPECT_EQ(lines_containing(r.err, f + ":2: missing required field \"rules\""), 1) << r.err;
+  EXPECT_EQ(lines_containing(r.err, f + ":2: /rules: missing required field \"rules\""), 1) << r.err;
   EXPECT_EQ(lines_containing(r.err, f + ":4: /tool_version: tuple written by \"cfgen 0.0.1-other\""), 1) << r.err;
   EXPECT_EQ(lines_containing(r.err, f + ":6: /thresholds_digest: thresholds digest " + std::string(64, 'a')), 1) << r.err;
   EXPECT_EQ(lines_containing(r.err, "invalid JSON"), 1) << r.err;

@@ -384,7 +384,7 @@ TEST(CmdEval, BadPredictionsFileGetsLineAndPointerDiagnosticsAndNoReport) {
   EXPECT_TRUE(r.out.empty()) << "a report was printed:\n" << r.out;
   const std::string f = (dir / "p.jsonl").string();
   EXPECT_EQ(lines_containing(r.err, f + ":1:"), 0) << r.err;
-  EXPECT_EQ(lines_containing(r.err, f + ":2: missing required field \"speed\""), 1) << r.err;
+  EXPECT_EQ(lines_containing(r.err, f + ":2: /speed: missing required field \"speed\""), 1) << r.err;
   EXPECT_EQ(lines_containing(r.err, f + ":3: /executability: "), 1) << r.err;
   EXPECT_EQ(lines_containing(r.err, f + ":4: /path: expected an array of 8 points"), 1) << r.err;
   EXPECT_EQ(lines_containing(r.err, f + ":5: /confidence: unknown key \"confidence\""), 1) << r.err;

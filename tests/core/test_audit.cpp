@@ -110,7 +110,7 @@ TEST(TupleRead, ReadsTheFieldsAuditUses) {
 TEST(TupleRead, MissingFieldIsNamedWithFileAndLine) {
   json j = tuple_json("a", true, rules_with_clearance(1.0));
   j.erase("prompt");
-  EXPECT_EQ(first_error(j), "t.jsonl:7: missing required field \"prompt\"");
+  EXPECT_EQ(first_error(j), "t.jsonl:7: /prompt: missing required field \"prompt\"");
 }
 
 TEST(TupleRead, BadRuleVerdictPointsIntoTheRules) {

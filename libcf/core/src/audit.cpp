@@ -47,7 +47,7 @@ std::string type_of(const json& j) {
 const json* member(LineCtx& c, const json& obj, const std::string& ptr, const char* key, bool required = true) {
   auto it = obj.find(key);
   if (it == obj.end()) {
-    if (required) c.error(ptr, std::string("missing required field \"") + key + "\"");
+    if (required) c.error(ptr + "/" + key, std::string("missing required field \"") + key + "\"");
     return nullptr;
   }
   return &*it;
@@ -309,7 +309,7 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
   // Consistency of the record itself.
   if (t.reference) {
     if (!t.reference_rules_executable)
-      c.error("", "missing required field \"reference_rules_executable\" (reference tuples record whether the expert "
+      c.error("/reference_rules_executable", "missing required field \"reference_rules_executable\" (reference tuples record whether the expert "
                   "motion passed every rule)");
     if (!t.executable) c.error("/executable", "a reference tuple must be executable (e* = 1, Algorithm 1 line 1)");
   } else if (t.reference_rules_executable) {

@@ -119,7 +119,7 @@ PredictionFile read_predictions_jsonl(std::string_view text, const std::string& 
       for (const auto& [k, v] : j.items())
         if (!kKeys.count(k)) err("/" + k, "unknown key \"" + k + "\"");
       for (const auto& k : kKeys)
-        if (!j.contains(k)) err("", "missing required field \"" + k + "\"");
+        if (!j.contains(k)) err("/" + k, "missing required field \"" + k + "\"");
     }
     auto number = [&](const json& v, const std::string& ptr, double& out_v) {
       if (!v.is_number()) {
