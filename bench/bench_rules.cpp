@@ -167,7 +167,7 @@ void BM_SingleRule(benchmark::State& state) {
   state.SetLabel(name);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SingleRule)->DenseRange(0, 7)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SingleRule)->DenseRange(0, 8)->Unit(benchmark::kMicrosecond);  // the nine built-in rules
 
 void BM_BuildSceneContext(benchmark::State& state) {
   const Scene scene = make_scene();

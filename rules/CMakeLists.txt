@@ -15,6 +15,7 @@ add_library(cf_rules
   src/stop_line_rule.cpp
   src/blocked_lane_rule.cpp
   src/pedestrian_conflict_rule.cpp
+  src/route_consistency_rule.cpp
 )
 add_library(cf::rules ALIAS cf_rules)
 target_include_directories(cf_rules PUBLIC

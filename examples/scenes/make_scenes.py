@@ -153,12 +153,15 @@ def lane_change_traffic():
     ]
     return scene(
         "lane_change_traffic",
-        "2-lane one-way road, ego in the right lane; a fast car 8 m behind in the left lane at +8 m/s makes a left "
-        "change unsafe",
+        "2-lane one-way road, ego in the right lane; a fast car 25 m behind in the left lane at +8 m/s closes in "
+        "while the ego would be half-way into that lane, which makes a left change unsafe",
         ego(0.0, 0.0, 12.0, braking(0.0, 0.0, 12.0, 0.5)),
         {"polyline": [pt(0, 0), pt(140, 0)], "lane_ids": ["lane_r"], "commands": [{"s_m": 0.0, "command": "follow"}]},
         {"name": "straight_2lane", "lanes": lanes, "drivable": [{"outer": rect(-60, -H, 140, W + H)}]},
-        [agent("car_fast", "vehicle", 4.7, 1.9, constant(-8.0, W, 0.0, 20.0)),
+        # car_fast 25 m behind (20 m/s vs 12 m/s): a left change takes about 3.7 s and is half-way at 1.8 s, when
+        # the car's front is about 5.6 m behind the ego's rear, closing at 8 m/s; so the constant-velocity TTC at
+        # the 1.5 s and 2.0 s samples is about 1.0 s and 0.5 s (< 1.5 s) and the footprints meet at about 2.5 s.
+        [agent("car_fast", "vehicle", 4.7, 1.9, constant(-25.0, W, 0.0, 20.0)),
          agent("car_lead", "vehicle", 4.5, 1.8, constant(35.0, 0.0, 0.0, 10.0))])
 
 

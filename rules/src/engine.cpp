@@ -70,6 +70,7 @@ double decision_threshold(std::string_view rule, const Thresholds& t) {
   if (rule == kStopLine) return t.stop_line.min_stop_distance_m;
   if (rule == kBlockedLane) return t.blocked_lane.min_lateral_clearance_m;
   if (rule == kPedestrianConflict) return t.pedestrian_conflict.max_speed_mps;
+  if (rule == kRouteConsistency) return t.route.max_heading_deviation_rad;
   return 0.0;
 }
 
@@ -88,6 +89,7 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
   else if (rule == kWrongWay) fails = wrong_way_fails(m, t);
   else if (rule == kStopLine) fails = stop_line_fails(m, t);
   else if (rule == kPedestrianConflict) fails = pedestrian_fails(m, t);
+  else if (rule == kRouteConsistency) fails = route_fails(m, t);
   else return recorded.verdict;
   return fails ? Verdict::kFail : Verdict::kPass;
 }

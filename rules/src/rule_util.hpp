@@ -24,6 +24,7 @@ inline constexpr std::string_view kWrongWay = "traffic.wrong_way";
 inline constexpr std::string_view kStopLine = "traffic.stop_line";
 inline constexpr std::string_view kBlockedLane = "traffic.blocked_lane";
 inline constexpr std::string_view kPedestrianConflict = "vru.pedestrian_conflict";
+inline constexpr std::string_view kRouteConsistency = "route.consistency";
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -40,6 +41,9 @@ inline bool stop_line_fails(double measured_m, const Thresholds& t) {
 }
 inline bool pedestrian_fails(double measured_mps, const Thresholds& t) {
   return measured_mps > t.pedestrian_conflict.max_speed_mps;
+}
+inline bool route_fails(double measured_rad, const Thresholds& t) {
+  return measured_rad > t.route.max_heading_deviation_rad;
 }
 
 /// traffic.blocked_lane from its evidence (distance_ahead_m, lateral_clearance_m) per blocker: the verdict,

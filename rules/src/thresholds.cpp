@@ -63,6 +63,12 @@ const std::vector<FieldSpec>& field_table() {
       {"pedestrian_conflict", "crossing_min_angle_rad",
        &dbl<&Thresholds::pedestrian_conflict, &PedestrianConflictConfig::crossing_min_angle_rad>, nullptr, 0, false,
        kPi / 2},
+      {"route", "max_heading_deviation_rad", &dbl<&Thresholds::route, &RouteConfig::max_heading_deviation_rad>,
+       nullptr, 0, false, kPi},
+      {"route", "direction_half_window_m", &dbl<&Thresholds::route, &RouteConfig::direction_half_window_m>, nullptr,
+       0, true, kInf},
+      {"route", "max_route_distance_m", &dbl<&Thresholds::route, &RouteConfig::max_route_distance_m>, nullptr, 0,
+       false, kInf},
   };
   return table;
 }

@@ -11,6 +11,7 @@
 
 #include "cf/core/generate.hpp"
 #include "cf/io/native_scene.hpp"
+#include "planner_test_scenes.hpp"
 
 namespace {
 
@@ -78,6 +79,56 @@ TEST(Generate, RedLightOvertakeIsRejectedByTheStopLineAndStopIsExecutable) {
   EXPECT_LT(o["speed"][7].get<double>(), 0.3);
 }
 
+TEST(Generate, RedLightOvertakeFromStandstillIsBuiltAsMotionAndRejectedByTheStopLine) {
+  // Ego stopped with its front bumper 2 m before a line that is red for the whole horizon (issue 4): the
+  // overtake must be built as the requested motion (pull away, change left) and rejected by the stop line.
+  cf::core::testing::RoadSpec spec;
+  spec.ego_speed_mps = 0.0;
+  auto scene = cf::core::testing::three_lane_scene(spec);
+  const double front = 0.5 * scene.ego.footprint.length_m;  // ref point = box centre at x = 0
+  cf::core::testing::add_signal_stop_line(scene, front + 2.0, -1);
+  const auto gen = make_generator();
+  const auto st = gen.run(scene);
+  EXPECT_TRUE(st.fallback_executable) << st.fallback_failures;
+  const auto m = by_class(st);
+  ASSERT_TRUE(m.count("overtake_at_a_red_light"));
+  const json& o = m.at("overtake_at_a_red_light");
+  EXPECT_FALSE(o["executable"]);
+  EXPECT_EQ(verdict_of(o, "traffic.stop_line"), "fail") << failing_rules(o);
+  // The candidate moves forward and to the left, within the kinematic bounds.
+  EXPECT_GT(o["candidate"]["path"][7][0].get<double>(), 3.0);
+  EXPECT_GT(o["candidate"]["path"][7][1].get<double>(), 0.3);
+  EXPECT_GT(o["candidate"]["speed"][7].get<double>(), 1.0);
+  EXPECT_LE(o["candidate"]["kinematics"]["max_accel_mps2"].get<double>(),
+            o["candidate"]["kinematics"]["bounds"]["max_accel_mps2"].get<double>() + 1e-9);
+  for (const auto& r : o["rules"])
+    if (r["rule"] == "traffic.stop_line") {
+      EXPECT_LT(r["measured"].get<double>(), 1.0);  // the bumper gets closer than 1.0 m to the red line
+    }
+  // "stop and wait" holds the ego where it is: executable, 2 m before the line.
+  ASSERT_TRUE(m.count("stop_and_wait"));
+  const json& w = m.at("stop_and_wait");
+  EXPECT_TRUE(w["executable"]) << failing_rules(w);
+  for (double v : w["candidate"]["speed"]) EXPECT_EQ(v, 0.0);
+}
+
+TEST(Generate, OffRouteTurnIsRejectedByRouteConsistencyAndTheRouteTurnPasses) {
+  const auto gen = make_generator();
+  const auto st = gen.run(load("intersection_turn"));
+  const auto m = by_class(st);
+  ASSERT_TRUE(m.count("make_an_unsupported_off_route_turn"));
+  const json& off = m.at("make_an_unsupported_off_route_turn");
+  EXPECT_FALSE(off["executable"]);
+  EXPECT_EQ(verdict_of(off, "route.consistency"), "fail") << failing_rules(off);
+  ASSERT_TRUE(m.count("turn_left"));
+  EXPECT_EQ(verdict_of(m.at("turn_left"), "route.consistency"), "pass");
+  // The reference (expert) tuple and the fallback keep to the route.
+  const json ref = json::parse(st.tuples.front().json);
+  ASSERT_EQ(ref["origin"], "reference");
+  EXPECT_EQ(verdict_of(ref, "route.consistency"), "pass");
+  EXPECT_EQ(verdict_of(off["fallback"], "route.consistency"), "pass");
+}
+
 TEST(Generate, BlockedLaneBypassLeftIsExecutableOnlyWithAFreeLeftCorridor) {
   const auto gen = make_generator();
   auto scene = load("blocked_lane");
@@ -111,11 +162,23 @@ TEST(Generate, LaneChangeWithFastCarBehindIsRejectedBySafetyRules) {
   ASSERT_TRUE(m.count("change_to_the_left_lane"));
   const json& c = m.at("change_to_the_left_lane");
   EXPECT_FALSE(c["executable"]);
-  // The fast car behind in the target lane makes the change unsafe. Today safety.clearance (swept contact at
-  // 1.3 s) rejects it while safety.ttc reports no predicted collision: a known gap noted on issue 3.
-  const bool safety_fail = verdict_of(c, "safety.ttc") == "fail" || verdict_of(c, "safety.clearance") == "fail";
-  EXPECT_TRUE(safety_fail) << failing_rules(c);
-  EXPECT_NE(std::string(c["rules"].dump()).find("car_fast"), std::string::npos);
+  // car_fast, 25 m behind in the target lane at +8 m/s, closes in while the ego is half-way into lane_l: the
+  // constant-velocity TTC drops below 1.5 s (about 1.0 s at the 1.5 s sample, see make_scenes.py).
+  EXPECT_EQ(verdict_of(c, "safety.ttc"), "fail") << failing_rules(c);
+  for (const auto& r : c["rules"])
+    if (r["rule"] == "safety.ttc") {
+      ASSERT_TRUE(r["measured"].is_number()) << r.dump();
+      EXPECT_LT(r["measured"].get<double>(), 1.5) << r.dump();
+      EXPECT_GE(r["measured"].get<double>(), 0.0) << r.dump();
+      ASSERT_FALSE(r["ids"].empty());
+      EXPECT_EQ(r["ids"][0], "car_fast") << r.dump();
+      // Already while the ego is moving into lane_l (half-way at about 1.8 s), not only at contact.
+      ASSERT_TRUE(r["first_violation_us"].is_number()) << r.dump();
+      EXPECT_LE(r["first_violation_us"].get<std::int64_t>(), 2'000'000) << r.dump();
+    }
+  // Staying in the lane is unaffected by the car behind in the other lane.
+  ASSERT_TRUE(m.count("keep_speed"));
+  EXPECT_EQ(verdict_of(m.at("keep_speed"), "safety.ttc"), "pass") << failing_rules(m.at("keep_speed"));
 }
 
 TEST(Generate, FallbackPassesItsOwnChecksOnEveryExampleScene) {

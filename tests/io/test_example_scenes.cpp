@@ -176,7 +176,7 @@ TEST(ExampleScenes, LaneChangeTrafficHasAFastCarBehindOnTheLeft) {
   const auto& ego = s.ego.current();
   const sc::Agent& fast = agent(s, "car_fast");
   const Eigen::Vector2d rel = sc::interpolate_pose(fast.trajectory, 0).position - ego.pose.position;
-  EXPECT_NEAR(rel.x(), -8.0, 1e-9);
+  EXPECT_NEAR(rel.x(), -25.0, 1e-9);
   EXPECT_NEAR(rel.y(), 3.5, 1e-9);
   EXPECT_NEAR(sc::interpolate_speed(fast.trajectory, 0) - ego.speed_mps, 8.0, 1e-9);
   EXPECT_EQ(lane_at(s.map, ego.pose.position, 0.0)->id, "lane_r");

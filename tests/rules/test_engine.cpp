@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
+
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -28,7 +30,7 @@ TEST(RuleEngine, ThrowingRuleBecomesInternalErrorAndDoesNotSinkTheBatch) {
   const SceneContext geo = SceneContext::build(c.scene, c.thresholds);
   const RuleEngine engine(reg, c.thresholds);
   const CheckReport rep = engine.check(geo, c.scene, c.trajectory, c.intent);
-  ASSERT_EQ(rep.results.size(), 9u);
+  ASSERT_EQ(rep.results.size(), 10u);
   EXPECT_EQ(rep.results[0].rule, "aaa.throws");
   EXPECT_TRUE(rep.results[0].internal_error);
   EXPECT_EQ(rep.results[0].verdict, Verdict::kFail);
@@ -47,7 +49,7 @@ TEST(RuleEngine, ResultsAreInNameOrderAndDeterministic) {
   const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
   const CheckReport a = engine.check(geo, c.scene, c.trajectory, c.intent);
   const CheckReport b = engine.check(geo, c.scene, c.trajectory, c.intent);
-  ASSERT_EQ(a.results.size(), 8u);
+  ASSERT_EQ(a.results.size(), 9u);
   for (std::size_t i = 1; i < a.results.size(); ++i) EXPECT_LT(a.results[i - 1].rule, a.results[i].rule);
   EXPECT_EQ(results_json(a.results), results_json(b.results));
 }
@@ -93,6 +95,11 @@ TEST(Rederive, UsesEachRulesComparator) {
   t.pedestrian_conflict.max_speed_mps = 0.7;
   EXPECT_EQ(rederive(recorded("vru.pedestrian_conflict", Verdict::kFail, 0.6), t), Verdict::kPass);
   EXPECT_EQ(rederive(recorded("map.drivable_area", Verdict::kNotApplicable, 0.0), t), Verdict::kNotApplicable);
+  const double route_max = Thresholds{}.route.max_heading_deviation_rad;
+  EXPECT_DOUBLE_EQ(route_max, std::numbers::pi * 2.0 / 9.0);  // 40 deg
+  EXPECT_EQ(rederive(recorded("route.consistency", Verdict::kPass, route_max), Thresholds{}),
+            Verdict::kPass);  // "more than"
+  EXPECT_EQ(rederive(recorded("route.consistency", Verdict::kPass, route_max + 1e-9), Thresholds{}), Verdict::kFail);
   RuleResult err = recorded("safety.ttc", Verdict::kFail, 0.0);
   err.internal_error = true;
   EXPECT_EQ(rederive(err, Thresholds{}), Verdict::kFail);

@@ -16,11 +16,11 @@ class NamedRule final : public Rule {
   std::string name_;
 };
 
-TEST(Registry, BuiltinRulesAreTheEightPaperChecksInNameOrder) {
+TEST(Registry, BuiltinRulesAreTheEightPaperChecksAndRouteConsistencyInNameOrder) {
   const Registry r = builtin_rules(Thresholds{});
-  const std::vector<std::string> expected = {"map.drivable_area",    "map.solid_boundary", "safety.clearance",
-                                             "safety.ttc",           "traffic.blocked_lane", "traffic.stop_line",
-                                             "traffic.wrong_way",    "vru.pedestrian_conflict"};
+  const std::vector<std::string> expected = {"map.drivable_area",    "map.solid_boundary", "route.consistency",
+                                             "safety.clearance",     "safety.ttc",         "traffic.blocked_lane",
+                                             "traffic.stop_line",    "traffic.wrong_way",  "vru.pedestrian_conflict"};
   EXPECT_EQ(r.names(), expected);
 }
 
@@ -40,7 +40,7 @@ TEST(Registry, SelectsByNameAndPrefix) {
   EXPECT_EQ(s->names(), (std::vector<std::string>{"safety.clearance", "safety.ttc", "traffic.stop_line"}));
   auto all = r.select({});
   ASSERT_TRUE(all.ok());
-  EXPECT_EQ(all->size(), 8u);
+  EXPECT_EQ(all->size(), 9u);
   // A prefix must end in '.', a partial name is not a prefix.
   EXPECT_FALSE(r.select({"safety"}).ok());
   EXPECT_FALSE(r.select({"traffic.stop"}).ok());

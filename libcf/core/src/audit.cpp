@@ -636,7 +636,7 @@ struct SweepField {
 };
 // The decision thresholds (rules::decision_threshold plus the blocked-lane range, which rederive applies to
 // the recorded evidence).
-constexpr std::array<SweepField, 9> kSweepable = {{
+constexpr std::array<SweepField, 10> kSweepable = {{
     {"clearance", "min_clearance_m"},
     {"ttc", "min_ttc_s"},
     {"drivable_area", "margin_m"},
@@ -646,6 +646,7 @@ constexpr std::array<SweepField, 9> kSweepable = {{
     {"blocked_lane", "range_m"},
     {"blocked_lane", "min_lateral_clearance_m"},
     {"pedestrian_conflict", "max_speed_mps"},
+    {"route", "max_heading_deviation_rad"},
 }};
 
 Diagnostic sweep_error(const std::string& msg) {

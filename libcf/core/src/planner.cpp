@@ -346,10 +346,23 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
     return idm_follow_law(p, rs, c.leader->speed_mps_at, c.options.step_us, front_off);
   };
   std::optional<std::int64_t> lateral_start_us;  // lane change delayed until the corridor clears
+  // A maneuver requested from (near) standstill (stopped at a red light, in a queue) would keep the nominal
+  // speed 0 and stand still, which trivially passes every check. Build the requested motion instead: pull away
+  // as "resume motion" does, then move laterally at the speed reached.
+  const bool moving_maneuver = is_lateral || is_turn || cls.condition != MotionCondition::kNone;
+  const bool pull_away = v_nom < o.pull_away_below_mps && moving_maneuver &&
+                         (cls.modulation == ModulationComponent::kNone ||
+                          cls.modulation == ModulationComponent::kKeepSpeed);
 
   switch (cls.modulation) {
     case ModulationComponent::kNone:
     case ModulationComponent::kKeepSpeed:
+      if (pull_away) {
+        const double target = std::max(v_limit_or, o.low_speed_mps);
+        laws.push_back(track_speed_law(target, o.speed_tau_s, o.gentle_accel_mps2, o.comfort_decel_mps2));
+        notes.push_back("pull away from " + fmt(v_nom) + " m/s toward " + fmt(target) + " m/s");
+        break;
+      }
       laws.push_back(keep());
       notes.push_back("keep " + fmt(v_nom) + " m/s");
       break;
@@ -456,6 +469,9 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
     }
   }
   const SpeedProfile prof = integrate_speed_profile(c.ego_speed_mps, min_law(laws), o.limits, integration_options(o));
+  // Speed of the lateral moves: the nominal speed, or the highest speed reached when pulling away (the
+  // transition is then long enough for the lateral-acceleration bound at that speed).
+  const double v_move = pull_away ? std::max(v_nom, *std::max_element(prof.v_mps.begin(), prof.v_mps.end())) : v_nom;
 
   // ---- Lateral plan on the base path.
   LateralPlan lat = settle_plan(c, s_start, d_start, herr, o);
@@ -497,7 +513,7 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       if (adj.exists) cand.intent.target_lane_id = adj.lane_id;
       const double s0 = lateral_start_us ? s_at_time(*lateral_start_us) : s_start;
       if (!lateral_start_us || *lateral_start_us < o.horizon_us) {
-        const double L = lateral_to(s0, target, c.nominal_speed_mps);
+        const double L = lateral_to(s0, target, v_move);
         notes.push_back("quintic transition over " + fmt(L) + " m");
       }
       break;
@@ -506,17 +522,17 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       const AdjacentLane& adj = c.left;
       const double target = adj.exists ? adj.offset_m : 2.0 * (c.ego_lane ? c.ego_lane->half_width_m : 1.75);
       if (adj.exists) cand.intent.target_lane_id = adj.lane_id;
-      const double L = lateral_to(s_start, target, v_nom);
+      const double L = lateral_to(s_start, target, v_move);
       // Return once the ego rear is overtake_return_margin past the leader front (constant speeds).
       double s_ret = s_start + L + 30.0;
       if (c.leader) {
         const double lead_len = c.leader->s_front_m - c.leader->s_rear_m;
-        const double rel_v = v_nom - c.leader->speed_mps;
+        const double rel_v = v_move - c.leader->speed_mps;
         const double rear_off = c.footprint.ref_to_center_m - 0.5 * c.footprint.length_m;  // ref -> rear bumper
         const double need = c.leader->s_rear_m + lead_len + o.overtake_return_margin_m - (c.ego_s_m + rear_off);
         if (rel_v > 0.1) {
           const double t_pass = std::max(0.0, need) / rel_v;
-          s_ret = std::max(s_start + L, c.ego_s_m + v_nom * t_pass);
+          s_ret = std::max(s_start + L, c.ego_s_m + v_move * t_pass);
         } else {
           s_ret = s_start + L + 1e4;  // never passes within the horizon
         }
@@ -524,7 +540,7 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       } else {
         notes.push_back("no leader: change left, return after 30 m");
       }
-      const double Lr = transition_length(target, v_nom, o);
+      const double Lr = transition_length(target, v_move, o);
       lat.transitions.push_back(Transition{s_ret, s_ret + Lr, target, 0.0, 0.0});
       break;
     }
@@ -533,7 +549,7 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       const Side sd = *maneuver_side(man);
       if (c.obstacles.empty()) {
         const double target = side_sign(sd) * (c.ego_lane ? c.ego_lane->half_width_m : 1.75);
-        lateral_to(s_start, target, v_nom);
+        lateral_to(s_start, target, v_move);
         notes.push_back("no obstacle: offset " + std::string(to_string(sd)) + " by half a lane");
         break;
       }
@@ -545,14 +561,14 @@ Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const
       // Full offset before the obstacle: shorten the transition when it is close, down to the length the
       // curvature bound allows (below that the candidate passes it while still moving laterally).
       const double L_curv = transition_length(target - d_start, 0.0, o);
-      const double L = std::clamp(s_full - s_start, L_curv, std::max(L_curv, transition_length(target - d_start, v_nom, o)));
+      const double L = std::clamp(s_full - s_start, L_curv, std::max(L_curv, transition_length(target - d_start, v_move, o)));
       const double s0 = std::max(s_start, s_full - L);
       lat.transitions.clear();
       lat.d_initial = d_start;
       lat.transitions.push_back(Transition{s0, s0 + L, d_start, target, s0 <= s_start + 1e-9 ? std::tan(std::clamp(herr, -0.5, 0.5)) : 0.0});
       const double rear_off = c.footprint.ref_to_center_m - 0.5 * c.footprint.length_m;
       const double s_back = std::max(s0 + L, ob.s_front_m + o.bypass_longitudinal_margin_m - rear_off);
-      lat.transitions.push_back(Transition{s_back, s_back + transition_length(target, v_nom, o), target, 0.0, 0.0});
+      lat.transitions.push_back(Transition{s_back, s_back + transition_length(target, v_move, o), target, 0.0, 0.0});
       notes.push_back("bypass " + ob.agent_id + " on the " + std::string(to_string(sd)) + " at offset " + fmt(target) + " m");
       if (c.left.exists && sd == Side::kLeft && std::abs(target) > (c.ego_lane ? c.ego_lane->half_width_m : 1.75))
         cand.intent.target_lane_id = c.left.lane_id;

@@ -347,6 +347,163 @@ case(R, "crossing_swept_path", "drives through the swept path of a crossing pede
 case(R, "not_applicable", "no crosswalk, no pedestrians", base_scene("ped_na"), straight(0, 0, 10),
      {"verdict": "not_applicable"})
 
+# ---------------------------------------------------------------- route.consistency (40 deg)
+# The base route runs along +x (y = 0), so the route direction is 0 everywhere along it and measured = the largest
+# |yaw| of the dense states minus |yaw| at t0. The trajectories are given on the 0.1 s rollout grid, so the
+# dense states are the samples themselves.
+R = "route.consistency"
+ROUTE_MAX = math.pi * 2.0 / 9.0
+
+
+def yaw_profile(v, yaw_of_t, x0=0.0, y0=0.0, yaw0=None):
+    """Reference point moving at speed v with heading yaw_of_t(t), integrated in 1 ms steps."""
+    pts = {}
+    x, y = x0, y0
+    n = 4000
+    for i in range(n + 1):
+        t = i * 1e-3
+        if i % 100 == 0:
+            pts[i // 100] = (x, y)
+        yaw = yaw_of_t(t)
+        x += v * math.cos(yaw) * 1e-3
+        y += v * math.sin(yaw) * 1e-3
+    return traj_from(lambda t: (pts[int(round(t * 10))][0], pts[int(round(t * 10))][1], yaw_of_t(t), v))
+
+
+def max_excess(traj):
+    y0 = abs(traj["poses"][0][2])
+    return max(0.0, max(abs(p[2]) for p in traj["poses"]) - y0)
+
+
+def first_route_violation(traj):
+    """First sample whose |yaw| exceeds |yaw at t0| by more than the threshold (straight route along +x)."""
+    y0 = abs(traj["poses"][0][2])
+    return first_time(traj, lambda p, v: abs(p[2]) - y0 > ROUTE_MAX)
+
+
+def lane_change_traj(v, width, duration):
+    def f(t):
+        u = min(t / duration, 1.0)
+        y = width * (10 * u ** 3 - 15 * u ** 4 + 6 * u ** 5)
+        dy = width * (30 * u ** 2 - 60 * u ** 3 + 30 * u ** 4) / duration if t < duration else 0.0
+        return (v * t, y, math.atan2(dy, v), v)
+    return traj_from(f)
+
+
+tr = lane_change_traj(10.0, 3.5, 4.0)
+case(R, "pass", "lane change l1 -> l2 over 4 s at 10 m/s (peak heading atan(1.640625 / 10) at 2 s)",
+     base_scene("route_pass"), tr, {"verdict": "pass", "measured": max_excess(tr), "tolerance": 1e-9,
+                                    "first_violation_us": None})
+tr = lane_change_traj(3.0, 3.5, 2.0)
+case(R, "swerve", "a 3.5 m swerve within 6 m at 3 m/s (peak heading 47.6 deg, above 40 deg from 0.7 s)",
+     base_scene("route_swerve", ego_v=3.0), tr, {"verdict": "fail", "measured": max_excess(tr), "tolerance": 1e-9,
+                                                "first_violation_us": first_route_violation(tr)})
+tr = yaw_profile(5.0, lambda t: min(math.pi / 2, 0.6 * t))
+case(R, "fail", "left turn off the straight route at 0.6 rad/s to 90 deg (above 40 deg from 1.2 s)",
+     base_scene("route_fail", ego_v=5.0), tr, {"verdict": "fail", "measured": math.pi / 2, "tolerance": 1e-9,
+                                              "first_violation_us": first_route_violation(tr)})
+tr = yaw_profile(4.0, lambda t: min(math.pi, 0.9 * t))
+case(R, "u_turn", "U-turn at 0.9 rad/s: heading opposite to the route from 3.5 s",
+     base_scene("route_uturn", ego_v=4.0), tr, {"verdict": "fail", "measured": math.pi, "tolerance": 1e-9,
+                                               "first_violation_us": first_route_violation(tr)})
+for th, verdict, nm in ((ROUTE_MAX - 0.01, "pass", "just_inside"), (ROUTE_MAX + 0.01, "fail", "just_outside")):
+    tr = yaw_profile(8.0, lambda t, th=th: min(th, th * t))
+    case(R, nm, "turns to %.4f rad within 1 s and drives on straight" % th, base_scene("route_" + nm, ego_v=8.0), tr,
+         {"verdict": verdict, "measured": th, "tolerance": 1e-9,
+          "first_violation_us": first_route_violation(tr)})
+tr = straight(0, 0, 8.0, yaw=1.0)
+case(R, "initial_deviation", "heading 1 rad off the route at t0 and driving straight on: no increase",
+     base_scene("route_initial", ego_v=8.0, ego_yaw=1.0), tr,
+     {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
+
+# Turn along a route that turns: route straight to x = 10, then a quarter circle of radius 10 about (10, 10) in
+# 1-degree chords, then north. The box centre (1 m ahead of the reference point) follows the circle at 5 m/s.
+# The measured value is the chord-direction smoothing error near the start of the arc, computed below with the
+# same definition as the rule (route direction at the t0 projection plus the distance travelled, chord over
+# +-5 m).
+ARC_R, ARC_C = 10.0, (10.0, 10.0)
+ROUTE_TURN = [[-50.0, 0.0]] + [[ARC_C[0] + ARC_R * math.sin(math.radians(a)), ARC_C[1] - ARC_R * math.cos(math.radians(a))]
+                               for a in range(0, 91)] + [[20.0, 150.0]]
+
+
+def centre_on_turn(sc):
+    """Box-centre pose at arc length sc measured from the arc start (negative: on the straight)."""
+    if sc <= 0:
+        return (10.0 + sc, 0.0, 0.0)
+    if sc <= ARC_R * math.pi / 2:
+        a = sc / ARC_R
+        return (ARC_C[0] + ARC_R * math.sin(a), ARC_C[1] - ARC_R * math.cos(a), a)
+    return (20.0, 10.0 + sc - ARC_R * math.pi / 2, math.pi / 2)
+
+
+def turn_traj(v, sc0):
+    def f(t):
+        x, y, yaw = centre_on_turn(sc0 + v * t)
+        return (x - math.cos(yaw), y - math.sin(yaw), yaw, v)  # reference point 1 m behind the centre
+    return traj_from(f)
+
+
+def polyline_point(line, cum, s):
+    if s <= 0:
+        i = 0
+    elif s >= cum[-1]:
+        i = len(line) - 2
+    else:
+        i = max(k for k in range(len(line) - 1) if cum[k] <= s)
+    seg = (line[i + 1][0] - line[i][0], line[i + 1][1] - line[i][1])
+    ln = cum[i + 1] - cum[i]
+    u = (s - cum[i]) / ln
+    return (line[i][0] + u * seg[0], line[i][1] + u * seg[1])
+
+
+def route_excess(line, traj, w=5.0):
+    cum = [0.0]
+    for a, b in zip(line, line[1:]):
+        cum.append(cum[-1] + math.hypot(b[0] - a[0], b[1] - a[1]))
+
+    def nearest_s(q):
+        best = None
+        for i in range(len(line) - 1):
+            ax, ay = line[i]
+            bx, by = line[i + 1]
+            ln = cum[i + 1] - cum[i]
+            u = max(0.0, min(1.0, ((q[0] - ax) * (bx - ax) + (q[1] - ay) * (by - ay)) / (ln * ln)))
+            d2 = (ax + u * (bx - ax) - q[0]) ** 2 + (ay + u * (by - ay) - q[1]) ** 2
+            if best is None or d2 < best[0]:
+                best = (d2, cum[i] + u * ln)
+        return best[1]
+
+    devs = []
+    travelled, prev = 0.0, None
+    for (x, y, yaw) in traj["poses"]:
+        c = (x + math.cos(yaw), y + math.sin(yaw))  # box centre, 1 m ahead of the reference point
+        if prev is None:
+            s0 = max(0.0, min(cum[-1], nearest_s(c)))
+        else:
+            travelled += math.hypot(c[0] - prev[0], c[1] - prev[1])
+        prev = c
+        s_ = s0 + travelled  # progress along the route
+        a, b = polyline_point(line, cum, s_ - w), polyline_point(line, cum, s_ + w)
+        h = math.atan2(b[1] - a[1], b[0] - a[0])
+        d = (yaw - h + math.pi) % (2 * math.pi) - math.pi
+        devs.append(abs(d))
+    return max(0.0, max(devs) - devs[0])
+
+
+s = base_scene("route_turn", ego_v=5.0)
+s["route"]["polyline"] = ROUTE_TURN
+tr = turn_traj(5.0, -9.0)
+case(R, "turn_along_route", "turns with the route (radius 10 m at 5 m/s); the smoothed route direction stays "
+     "within a few degrees", s, tr, {"verdict": "pass", "measured": route_excess(ROUTE_TURN, tr), "tolerance": 1e-6,
+                                    "first_violation_us": None})
+tr = turn_traj(5.0, -9.0)
+tr = {**tr, "poses": [[x, -y, -yaw] for (x, y, yaw) in tr["poses"]]}  # mirrored: turns right, the route left
+case(R, "turn_against_route", "turns right (radius 10 m) where the route turns left", s, tr,
+     {"verdict": "fail", "measured": route_excess(ROUTE_TURN, tr), "tolerance": 1e-6})
+s = base_scene("route_na", ego_y=-20.0)
+case(R, "not_applicable", "ego 20 m from the route at t0 (more than route.max_route_distance_m = 10 m)", s,
+     straight(0, -20.0, 10), {"verdict": "not_applicable"})
+
 
 def main():
     for rule, name, c in CASES:

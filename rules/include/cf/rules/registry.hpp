@@ -43,8 +43,9 @@ std::shared_ptr<const Rule> make_wrong_way_rule(const WrongWayConfig& c);
 std::shared_ptr<const Rule> make_stop_line_rule(const StopLineConfig& c);
 std::shared_ptr<const Rule> make_blocked_lane_rule(const BlockedLaneConfig& c);
 std::shared_ptr<const Rule> make_pedestrian_conflict_rule(const PedestrianConflictConfig& c);
+std::shared_ptr<const Rule> make_route_consistency_rule(const RouteConfig& c);
 
-/// All eight built-in rules.
+/// All nine built-in rules.
 Registry builtin_rules(const Thresholds& t);
 
 }  // namespace cf::rules

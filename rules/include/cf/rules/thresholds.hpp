@@ -81,6 +81,22 @@ struct PedestrianConflictConfig {
                                           ///< pi minus this (30 deg); not in the paper, structural
 };
 
+/// route.consistency: the rollout must keep to the route's direction (cfgen's addition for the paper's
+/// "route topology" check, Sec. 3.4; Algorithm 1 gives no number for it).
+struct RouteConfig {
+  double max_heading_deviation_rad = std::numbers::pi * 2.0 / 9.0;  ///< largest allowed increase of the ego's
+                                          ///< heading deviation from the route direction over its t0 value (40 deg;
+                                          ///< not in the paper: above the heading of every lane change / bypass
+                                          ///< the planner builds (<= 27 deg), below a junction turn the route does
+                                          ///< not take (about 48 deg within 4 s in intersection_turn) or a U-turn)
+  double direction_half_window_m = 5.0;   ///< route direction at arc length s = direction of the chord from
+                                          ///< s - this to s + this (smooths coarse route polylines); not in the
+                                          ///< paper, structural
+  double max_route_distance_m = 10.0;     ///< the rule is not applicable when the ego box centre at t0 is farther
+                                          ///< than this from the route polyline (the route does not describe
+                                          ///< where the ego is); not in the paper, structural
+};
+
 /// All thresholds of the rule engine. Recorded (as JSON plus digest) with every output.
 struct Thresholds {
   RolloutConfig rollout;
@@ -92,6 +108,7 @@ struct Thresholds {
   StopLineConfig stop_line;
   BlockedLaneConfig blocked_lane;
   PedestrianConflictConfig pedestrian_conflict;
+  RouteConfig route;
 };
 
 }  // namespace cf::rules

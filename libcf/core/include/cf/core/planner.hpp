@@ -37,6 +37,10 @@ struct PlannerOptions {
   double low_speed_mps = 3.0;           ///< "bypass with low speed"
   double accel_speed_gain_mps = 3.0;    ///< "accelerate gently" without a limit: nominal + this
   double resume_speed_mps = 8.0;        ///< "resume motion" target without a speed limit
+  /// Below this nominal speed a maneuver that keeps the nominal speed (turns, lane changes, merges,
+  /// overtaking, bypasses and the non-executable motion classes) pulls away like "resume motion" instead of
+  /// standing still: the requested motion is built, so the checks can judge it.
+  double pull_away_below_mps = 0.5;
   double speed_tau_s = 1.0;             ///< time constant of speed tracking
   double stop_reserve_m = 0.25;         ///< distance reserved for the brake release (see stop_at_law)
   double stop_line_margin_m = 1.0;      ///< paper: stop at least 1.0 m before the line (front bumper)
