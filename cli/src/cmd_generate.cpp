@@ -236,7 +236,7 @@ int run_generate(const GenerateArgs& a) {
       const int sh = exporting::shard_of(id, num_shards);
       return std::find(pending.begin(), pending.end(), sh) != pending.end();
     };
-    out.abort = [] {};  // the exporter keeps nothing of a run that is not finished
+    out.abort = [&] { exporter.reset(); };  // an unfinished exporter discards every file it started
     out.commit = [&]() {
       auto sum = exporter->finish();
       for (const auto& d : sum.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
