@@ -1,6 +1,7 @@
-// End-to-end generator throughput: parsed scenes -> serialised tuples (cues, activation, ~20-30 candidates,
-// rule checks, fallback, JSON), on the bundled example scenes. One core (the Generator is single-threaded per
-// scene; `cfgen generate --jobs N` scales across scenes).
+// End-to-end generator throughput: parsed scenes -> serialised tuples (cues, activation, candidates, rule
+// checks, fallback, JSON), on the bundled example scenes. They activate ~9.5 tuples per scene (not the ~30 of
+// issue 4), so time_per_tuple is the figure to compare with the per-candidate goal. One core (the Generator is
+// single-threaded per scene; `cfgen generate --jobs N` scales across scenes).
 #include <benchmark/benchmark.h>
 
 #include <stdexcept>
@@ -37,6 +38,10 @@ void BM_GenerateExampleScene(benchmark::State& state) {
   }
   state.counters["scenes_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["tuples_per_scene"] = static_cast<double>(tuples) / static_cast<double>(state.iterations());
+  // The example scenes activate ~10 classes each (not the ~30 of issue 4), so compare per tuple: CPU time per
+  // tuple (planning, rule checks, JSON; the scene's share of cues, SceneContext and the fallback included).
+  state.counters["time_per_tuple"] =
+      benchmark::Counter(static_cast<double>(tuples), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
 }
 BENCHMARK(BM_GenerateExampleScene)->Unit(benchmark::kMicrosecond);

@@ -30,47 +30,56 @@ namespace {
 
 // Per-axis overlap of the two projections along the four box axes; returns the smallest overlap (negative
 // when some axis separates the boxes, then it is minus the largest gap found along an axis).
-double min_axis_overlap(const OrientedBox& a, const OrientedBox& b) {
-  const Eigen::Vector2d ax = a.axis_x(), ay = a.axis_y(), bx = b.axis_x(), by = b.axis_y();
+double min_axis_overlap(const detail::BoxFrame& a, const detail::BoxFrame& b) {
+  const Eigen::Vector2d &ax = a.ax, &ay = a.ay, &bx = b.ax, &by = b.ay;
   const Eigen::Vector2d d = b.center - a.center;
   const double cxx = std::abs(ax.dot(bx)), cxy = std::abs(ax.dot(by));
   const double cyx = std::abs(ay.dot(bx)), cyy = std::abs(ay.dot(by));
   double m = std::numeric_limits<double>::infinity();
   // Axis a.x
-  m = std::min(m, a.half_length_m + b.half_length_m * cxx + b.half_width_m * cxy - std::abs(d.dot(ax)));
+  m = std::min(m, a.hl + b.hl * cxx + b.hw * cxy - std::abs(d.dot(ax)));
   // Axis a.y
-  m = std::min(m, a.half_width_m + b.half_length_m * cyx + b.half_width_m * cyy - std::abs(d.dot(ay)));
+  m = std::min(m, a.hw + b.hl * cyx + b.hw * cyy - std::abs(d.dot(ay)));
   // Axis b.x
-  m = std::min(m, b.half_length_m + a.half_length_m * cxx + a.half_width_m * cyx - std::abs(d.dot(bx)));
+  m = std::min(m, b.hl + a.hl * cxx + a.hw * cyx - std::abs(d.dot(bx)));
   // Axis b.y
-  m = std::min(m, b.half_width_m + a.half_length_m * cxy + a.half_width_m * cyy - std::abs(d.dot(by)));
+  m = std::min(m, b.hw + a.hl * cxy + a.hw * cyy - std::abs(d.dot(by)));
   return m;
 }
 
-// Minimum over the corners of `p` of their distance to box `q` (computed in q's frame).
-double corners_to_box(const OrientedBox& p, const OrientedBox& q) {
-  const Eigen::Vector2d qx = q.axis_x(), qy = q.axis_y();
+// Minimum over the corners of `p` of their SQUARED distance to box `q` (computed in q's frame). The square
+// root is taken once by the caller: sqrt is monotone and correctly rounded, so sqrt(min x) == min sqrt(x).
+double corners_to_box2(const detail::BoxFrame& p, const detail::BoxFrame& q) {
+  const Eigen::Vector2d &qx = q.ax, &qy = q.ay;
   double m = std::numeric_limits<double>::infinity();
   for (const auto& c : p.corners()) {
     const Eigen::Vector2d r = c - q.center;
-    m = std::min(m, detail::local_point_rect_distance(r.dot(qx), r.dot(qy), q.half_length_m, q.half_width_m));
+    const double dx = std::max(std::abs(r.dot(qx)) - q.hl, 0.0);
+    const double dy = std::max(std::abs(r.dot(qy)) - q.hw, 0.0);
+    m = std::min(m, dx * dx + dy * dy);
   }
   return m;
 }
 
 }  // namespace
 
-bool overlaps(const OrientedBox& a, const OrientedBox& b) { return min_axis_overlap(a, b) >= 0.0; }
-
-double distance(const OrientedBox& a, const OrientedBox& b) {
+namespace detail {
+bool overlaps(const BoxFrame& a, const BoxFrame& b) { return min_axis_overlap(a, b) >= 0.0; }
+double distance(const BoxFrame& a, const BoxFrame& b) {
   if (overlaps(a, b)) return 0.0;
   // Disjoint convex polygons: the closest pair always involves a vertex of one of them.
-  return std::min(corners_to_box(a, b), corners_to_box(b, a));
+  return std::sqrt(std::min(corners_to_box2(a, b), corners_to_box2(b, a)));
 }
+}  // namespace detail
+
+bool overlaps(const OrientedBox& a, const OrientedBox& b) { return detail::overlaps(detail::BoxFrame(a), detail::BoxFrame(b)); }
+
+double distance(const OrientedBox& a, const OrientedBox& b) { return detail::distance(detail::BoxFrame(a), detail::BoxFrame(b)); }
 
 double signed_distance(const OrientedBox& a, const OrientedBox& b) {
-  const double m = min_axis_overlap(a, b);
-  if (m < 0.0) return std::min(corners_to_box(a, b), corners_to_box(b, a));
+  const detail::BoxFrame fa(a), fb(b);
+  const double m = min_axis_overlap(fa, fb);
+  if (m < 0.0) return std::sqrt(std::min(corners_to_box2(fa, fb), corners_to_box2(fb, fa)));
   // For convex polygons the minimum translation is along one of the edge normals (here the four axes).
   return -m;
 }
@@ -120,11 +129,14 @@ double local_segment_rect_distance(const Eigen::Vector2d& a, const Eigen::Vector
   return std::sqrt(local_segment_rect_distance2(a, b, hl, hw));
 }
 
-double segment_box_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const OrientedBox& box) {
-  const Eigen::Vector2d ax = box.axis_x(), ay = box.axis_y();
+double segment_box_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const BoxFrame& box) {
+  const Eigen::Vector2d &ax = box.ax, &ay = box.ay;
   const Eigen::Vector2d ra = a - box.center, rb = b - box.center;
-  return local_segment_rect_distance({ra.dot(ax), ra.dot(ay)}, {rb.dot(ax), rb.dot(ay)}, box.half_length_m,
-                                     box.half_width_m);
+  return local_segment_rect_distance({ra.dot(ax), ra.dot(ay)}, {rb.dot(ax), rb.dot(ay)}, box.hl, box.hw);
+}
+
+double segment_box_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const OrientedBox& box) {
+  return segment_box_distance(a, b, BoxFrame(box));
 }
 
 OrientedBox lerp_box(const OrientedBox& a, const OrientedBox& b, double f) {

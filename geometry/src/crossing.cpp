@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "cf/geometry/polygon.hpp"
 #include "internal.hpp"
@@ -35,33 +36,44 @@ PolylineContact polyline_contact(const Rollout& ego, const Polyline2& line) {
   detail::Aabb line_box;
   for (const auto& p : line) line_box.add(p);
 
+  // Segment bounding boxes: a segment whose box is farther from the state's bounding disk than the minimum
+  // found so far (plus a slack far above rounding) cannot lower it, so it is skipped; the minimum is exact.
+  constexpr double kPruneSlack_m = 1e-6;
+  std::vector<detail::Aabb> seg_box(nseg);
+  for (std::size_t i = 0; i < nseg; ++i) {
+    seg_box[i].add(line[i]);
+    seg_box[i].add(seg_b(i));
+  }
   for (const auto& s : es) {
     detail::Aabb q;
     const double r = detail::half_diagonal(s.box);
     q.add_disk(s.box.center, r);
     if (q.distance(line_box) >= res.min_distance_m) continue;
-    for (std::size_t i = 0; i < nseg && res.min_distance_m > 0.0; ++i)
-      res.min_distance_m = std::min(res.min_distance_m, detail::segment_box_distance(line[i], seg_b(i), s.box));
+    const detail::BoxFrame fr(s.box);
+    for (std::size_t i = 0; i < nseg && res.min_distance_m > 0.0; ++i) {
+      if (q.distance(seg_box[i]) > res.min_distance_m + kPruneSlack_m) continue;
+      res.min_distance_m = std::min(res.min_distance_m, detail::segment_box_distance(line[i], seg_b(i), fr));
+    }
   }
 
   if (detail::segment_box_distance(line[0], seg_b(0), es[0].box) == 0.0 || distance(es[0].box, line) == 0.0) {
     res.first_contact_us = es[0].t_us;
   } else {
+    std::vector<std::size_t> near;  // segments whose box meets the interval's box (the only ones tested)
     for (std::size_t k = 0; k + 1 < es.size() && !res.first_contact_us; ++k) {
       const OrientedBox &e0 = es[k].box, &e1 = es[k + 1].box;
       detail::Aabb ia;
       ia.add_disk(e0.center, detail::half_diagonal(e0));
       ia.add_disk(e1.center, detail::half_diagonal(e1));
       if (!ia.overlaps(line_box)) continue;
+      near.clear();
+      for (std::size_t i = 0; i < nseg; ++i)
+        if (ia.overlaps(seg_box[i])) near.push_back(i);
+      if (near.empty()) continue;  // may_hit would be false on the whole interval: no contact in it
       auto may_hit = [&](double f0, double f1) {
         const auto h = detail::swept_hull(detail::lerp_box(e0, e1, f0), detail::lerp_box(e0, e1, f1));
-        for (std::size_t i = 0; i < nseg; ++i) {
-          detail::Aabb sb;
-          sb.add(line[i]);
-          sb.add(seg_b(i));
-          if (!ia.overlaps(sb)) continue;
+        for (const std::size_t i : near)
           if (detail::may_intersect(h, line[i], seg_b(i))) return true;
-        }
         return false;
       };
       res.first_contact_us = detail::refine_contact(es[k].t_us, es[k + 1].t_us, may_hit);

@@ -6,6 +6,8 @@
 #include <array>
 #include <utility>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include "cf/geometry/error.hpp"
@@ -259,10 +261,11 @@ const std::vector<PolygonWithHoles2>& DrivableArea::polygons() const { return im
 double DrivableArea::inset_clearance(const OrientedBox& box) const {
   const Impl& a = *impl_;
   if (a.segs.empty()) return -kInf;
-  const Eigen::Vector2d ax = box.axis_x(), ay = box.axis_y();
+  const detail::BoxFrame frame(box);  // axes evaluated once (same values as axis_x() / axis_y() / corners())
+  const Eigen::Vector2d ax = frame.ax, ay = frame.ay;
   const double hl = box.half_length_m, hw = box.half_width_m;
   detail::Aabb q;
-  for (const auto& c : box.corners()) q.add(c);
+  for (const auto& c : frame.corners()) q.add(c);
   // Exact nearest boundary distance: the nearest segment is among the candidates of the cells the box meets.
   double d_min = kInf, d2_min = kInf;
   int last = -1;
@@ -279,11 +282,25 @@ double DrivableArea::inset_clearance(const OrientedBox& box) const {
     std::pair<double, int> order[kMaxCells];
     const int ncell = (i1 - i0 + 1) * (j1 - j0 + 1);
     int n = 0;
+    // Neighbouring cells share most of their candidates: each segment is evaluated once per query (a
+    // bitset on the stack for up to kMaxSeen segments, else only consecutive repeats are skipped). The
+    // minimum does not depend on how often or in which order a segment is visited.
+    constexpr std::size_t kMaxSeen = 16384;
+    std::uint64_t seen[kMaxSeen / 64];
+    const bool dedupe = a.segs.size() <= kMaxSeen;
+    if (dedupe) std::memset(seen, 0, (a.segs.size() + 63) / 64 * sizeof(std::uint64_t));
     auto visit = [&](std::size_t c) {
       for (int k = a.cand_start[c]; k < a.cand_start[c + 1]; ++k) {
         const int si = a.cand_segs[static_cast<std::size_t>(k)];
-        if (si == last) continue;
-        last = si;
+        if (dedupe) {
+          std::uint64_t& w = seen[static_cast<std::size_t>(si) >> 6];
+          const std::uint64_t bit = std::uint64_t{1} << (static_cast<unsigned>(si) & 63u);
+          if (w & bit) continue;
+          w |= bit;
+        } else {
+          if (si == last) continue;
+          last = si;
+        }
         const Segment& s = a.segs[static_cast<std::size_t>(si)];
         if (q.distance2(s.box) >= d2_min) continue;
         const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;

@@ -36,6 +36,9 @@ std::size_t FrenetFrame::segment_at(double s_m) const {
 FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
   const std::size_t n = line_.size() - 1;
   double best = std::numeric_limits<double>::infinity();
+  // A squared distance above best^2 (1 + 1e-10) has a (correctly rounded) root above best: skipping its
+  // square root cannot change the result.
+  double skip2 = std::numeric_limits<double>::infinity();
   std::size_t bi = 0;
   double bt = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -45,9 +48,13 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
     const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
     const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;
     t = std::clamp(t, lo, hi);
-    const double dist = (line_[i] + t * d - q).norm();
+    const Eigen::Vector2d r = line_[i] + t * d - q;
+    const double d2 = r.squaredNorm();
+    if (d2 > skip2) continue;
+    const double dist = std::sqrt(d2);
     if (dist < best) {
       best = dist;
+      skip2 = best * best * (1.0 + 1e-10);
       bi = i;
       bt = t;
     }

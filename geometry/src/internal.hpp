@@ -61,6 +61,34 @@ struct Aabb {
   }
 };
 
+/// An oriented box with its axes evaluated once (cos / sin of the yaw), for loops that test one box against
+/// many others. Every function taking a BoxFrame computes exactly (bit for bit) what its OrientedBox
+/// counterpart computes: the axes are the same values OrientedBox::axis_x() / axis_y() return.
+struct BoxFrame {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ax = Eigen::Vector2d::UnitX();
+  Eigen::Vector2d ay = Eigen::Vector2d::UnitY();
+  double hl = 0.0, hw = 0.0;
+  BoxFrame() = default;
+  explicit BoxFrame(const OrientedBox& b) : center(b.center), hl(b.half_length_m), hw(b.half_width_m) {
+    const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);  // as axis_x() = (c, s), axis_y() = (-s, c)
+    ax = Eigen::Vector2d(c, s);
+    ay = Eigen::Vector2d(-s, c);
+  }
+  /// Same as OrientedBox::corners().
+  std::array<Eigen::Vector2d, 4> corners() const {
+    const Eigen::Vector2d ex = ax * hl;
+    const Eigen::Vector2d ey = ay * hw;
+    return {center + ex + ey, center - ex + ey, center - ex - ey, center + ex - ey};
+  }
+};
+
+/// overlaps(a, b) / distance(a, b) of box.hpp on precomputed frames (identical results).
+bool overlaps(const BoxFrame& a, const BoxFrame& b);
+double distance(const BoxFrame& a, const BoxFrame& b);
+/// segment_box_distance on a precomputed frame (identical result).
+double segment_box_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const BoxFrame& box);
+
 inline double half_diagonal(const OrientedBox& b) {
   return std::sqrt(b.half_length_m * b.half_length_m + b.half_width_m * b.half_width_m);
 }

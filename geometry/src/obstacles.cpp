@@ -19,6 +19,8 @@ struct ObstacleField::Impl {
   std::vector<std::vector<double>> radius;
   std::vector<std::vector<detail::Aabb>> interval_aabb;
   std::vector<detail::Aabb> total_aabb;
+  // Per track and state: the box with its axes evaluated once (exact distance / overlap tests reuse them).
+  std::vector<std::vector<detail::BoxFrame>> frames;
 };
 
 ObstacleField::ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_us) : impl_(std::make_unique<Impl>()) {
@@ -29,6 +31,7 @@ ObstacleField::ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_
   impl_->radius.resize(m);
   impl_->interval_aabb.resize(m);
   impl_->total_aabb.resize(m);
+  impl_->frames.resize(m);
   for (std::size_t i = 0; i < m; ++i) {
     const auto& boxes = impl_->tracks[i].boxes;
     auto& r = impl_->radius[i];
@@ -39,6 +42,7 @@ ObstacleField::ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_
         throw GeometryError("ObstacleField: track " + std::to_string(i) + " state " + std::to_string(k) + ": bad box " +
                             detail::fmt_box(b));
       r.push_back(detail::half_diagonal(b));
+      impl_->frames[i].emplace_back(b);
       impl_->total_aabb[i].add_disk(b.center, r.back());
     }
     auto& ia = impl_->interval_aabb[i];
@@ -58,49 +62,96 @@ ObstacleField& ObstacleField::operator=(ObstacleField&&) noexcept = default;
 std::size_t ObstacleField::size() const { return impl_->tracks.size(); }
 const BoxTrack& ObstacleField::track(std::size_t i) const { return impl_->tracks.at(i); }
 
+namespace {
+
+void check_ego(const Rollout& ego, const std::vector<char>* mask, std::int64_t substep_us, std::size_t ntracks,
+               const char* fn) {
+  if (ego.substep_us != substep_us)
+    throw GeometryError(std::string("ObstacleField::") + fn + ": ego substep_us " + std::to_string(ego.substep_us) +
+                        " differs from the field's " + std::to_string(substep_us));
+  if (mask && mask->size() != ntracks)
+    throw GeometryError(std::string("ObstacleField::") + fn + ": mask size " + std::to_string(mask->size()) +
+                        " != track count " + std::to_string(ntracks));
+}
+
+}  // namespace
+
+/// The ego side of a query on the first `ne` dense states: bounding radius, AABB and box frames.
+struct ObstacleField::EgoView {
+  const std::vector<RolloutState>& es;
+  std::size_t ne = 0;
+  const std::vector<detail::BoxFrame>& ef;
+  double re = 0.0;  // bounding-disk radius of the ego footprint (constant along a rollout_footprint result)
+  detail::Aabb aabb;
+  EgoView(const std::vector<RolloutState>& states, std::size_t n, const std::vector<detail::BoxFrame>& frames)
+      : es(states), ne(n), ef(frames) {
+    for (std::size_t k = 0; k < ne; ++k) re = std::max(re, detail::half_diagonal(es[k].box));
+    for (std::size_t k = 0; k < ne; ++k) aabb.add_disk(es[k].box.center, re);
+  }
+};
+
+void ObstacleField::min_distance(const EgoView& ego, const std::vector<char>* mask, ClearanceResult& res,
+                                 std::vector<double>* memo) const {
+  const Impl& f = *impl_;
+  const auto& es = ego.es;
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < f.tracks.size(); ++i) {
+    if (mask && (*mask)[i] == 0) continue;
+    const auto& boxes = f.tracks[i].boxes;
+    const std::size_t n = std::min(ego.ne, boxes.size());
+    if (n == 0) continue;
+    if (!(ego.aabb.distance(f.total_aabb[i]) < best)) continue;
+    const auto& ra = f.radius[i];
+    const auto& fr = f.frames[i];
+    for (std::size_t k = 0; k < n; ++k) {
+      const double lb = (es[k].box.center - boxes[k].center).norm() - ego.re - ra[k];
+      if (lb >= best) continue;
+      double d;
+      if (memo) {  // distance is a pure function of (track, state): memoised across prefix evaluations
+        double& m = (*memo)[i * ego.es.size() + k];
+        if (m < 0.0) m = detail::distance(ego.ef[k], fr[k]);
+        d = m;
+      } else {
+        d = detail::distance(ego.ef[k], fr[k]);
+      }
+      if (d < best) {
+        best = d;
+        res.min_distance_m = d;
+        res.track = static_cast<int>(i);
+        res.t_us = es[k].t_us;
+      }
+    }
+  }
+}
+
 ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<char>* mask) const {
   ClearanceResult res;
   const Impl& f = *impl_;
   const auto& es = ego.states;
   if (es.empty()) return res;
-  if (ego.substep_us != f.substep_us)
-    throw GeometryError("ObstacleField::clearance: ego substep_us " + std::to_string(ego.substep_us) +
-                        " differs from the field's " + std::to_string(f.substep_us));
-  if (mask && mask->size() != f.tracks.size())
-    throw GeometryError("ObstacleField::clearance: mask size " + std::to_string(mask->size()) + " != track count " +
-                        std::to_string(f.tracks.size()));
+  check_ego(ego, mask, f.substep_us, f.tracks.size(), "clearance");
   const std::size_t ne = es.size();
-  double re = 0.0;  // bounding-disk radius of the ego footprint (constant along a rollout_footprint result)
-  for (const auto& s : es) re = std::max(re, detail::half_diagonal(s.box));
-  detail::Aabb ego_aabb;
-  for (const auto& s : es) ego_aabb.add_disk(s.box.center, re);
+  std::vector<detail::BoxFrame> ef;  // ego frames, evaluated once per call
+  ef.reserve(ne);
+  for (const auto& s : es) ef.emplace_back(s.box);
+  const EgoView view(es, ne, ef);
+  const double re = view.re;
+  const detail::Aabb& ego_aabb = view.aabb;
 
-  double best = std::numeric_limits<double>::infinity();
+  // The minimum distance and the first contact are independent searches (each track's distance scan only
+  // reads and lowers the distance bound, its contact scan only the contact bound).
+  min_distance(view, mask, res);
+
   std::int64_t best_contact = std::numeric_limits<std::int64_t>::max();
   for (std::size_t i = 0; i < f.tracks.size(); ++i) {
     if (mask && (*mask)[i] == 0) continue;
     const auto& boxes = f.tracks[i].boxes;
     const std::size_t n = std::min(ne, boxes.size());
     if (n == 0) continue;
-    const auto& ra = f.radius[i];
-    const bool need_clear = ego_aabb.distance(f.total_aabb[i]) < best;
+    const auto& fr = f.frames[i];
     const bool need_contact = best_contact > 0 && ego_aabb.overlaps(f.total_aabb[i]);
-    if (!need_clear && !need_contact) continue;
-    if (need_clear) {
-      for (std::size_t k = 0; k < n; ++k) {
-        const double lb = (es[k].box.center - boxes[k].center).norm() - re - ra[k];
-        if (lb >= best) continue;
-        const double d = distance(es[k].box, boxes[k]);
-        if (d < best) {
-          best = d;
-          res.min_distance_m = d;
-          res.track = static_cast<int>(i);
-          res.t_us = es[k].t_us;
-        }
-      }
-    }
     if (!need_contact) continue;
-    if (overlaps(es[0].box, boxes[0])) {
+    if (detail::overlaps(ef[0], fr[0])) {
       best_contact = es[0].t_us;
       res.first_contact_us = best_contact;
       res.contact_track = static_cast<int>(i);
@@ -131,23 +182,52 @@ ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<c
   return res;
 }
 
+std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double threshold_m,
+                                              const std::vector<char>* mask) const {
+  const Impl& f = *impl_;
+  const auto& es = ego.states;
+  if (es.empty()) return 0;
+  check_ego(ego, mask, f.substep_us, f.tracks.size(), "first_prefix_below");
+  std::vector<detail::BoxFrame> ef;
+  ef.reserve(es.size());
+  for (const auto& s : es) ef.emplace_back(s.box);
+  std::vector<double> memo(f.tracks.size() * es.size(), -1.0);  // -1: not computed yet
+  auto below = [&](std::size_t n) {
+    ClearanceResult r;
+    min_distance(EgoView(es, n, ef), mask, r, &memo);
+    return r.min_distance_m < threshold_m;
+  };
+  // below() is monotone in n; bisection never evaluates n = states, so that one is checked last.
+  std::size_t lo = 1, hi = es.size();
+  while (lo < hi) {
+    const std::size_t mid = (lo + hi) / 2;
+    if (below(mid))
+      hi = mid;
+    else
+      lo = mid + 1;
+  }
+  if (lo == es.size() && !below(lo)) return 0;
+  return lo;
+}
+
 std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vector2d& ego_velocity_mps,
                                         const OrientedBox& other, const Eigen::Vector2d& other_velocity_mps,
                                         double horizon_s, double step_s) {
   if (!(step_s > 0.0) || !std::isfinite(step_s) || !std::isfinite(horizon_s))
     throw GeometryError("time_to_collision: step_s must be > 0 and finite, got step_s=" + detail::fmt_double(step_s) +
                         " horizon_s=" + detail::fmt_double(horizon_s));
-  if (overlaps(ego, other)) return 0.0;
+  // The axes are evaluated once (the same values axis_x() / axis_y() return each time).
+  detail::BoxFrame fe(ego), fo(other);
+  if (detail::overlaps(fe, fo)) return 0.0;
   // Relative motion is a pure translation, so the overlap times form one interval [t_in, t_out], found by
   // clipping against each of the four separating axes (continuous SAT).
   const Eigen::Vector2d v = other_velocity_mps - ego_velocity_mps;
   const Eigen::Vector2d d = other.center - ego.center;
-  const Eigen::Vector2d axes[4] = {ego.axis_x(), ego.axis_y(), other.axis_x(), other.axis_y()};
+  const Eigen::Vector2d axes[4] = {fe.ax, fe.ay, fo.ax, fo.ay};
   double t_in = 0.0, t_out = horizon_s;
   for (const auto& n : axes) {
-    const double ra = ego.half_length_m * std::abs(ego.axis_x().dot(n)) + ego.half_width_m * std::abs(ego.axis_y().dot(n));
-    const double rb =
-        other.half_length_m * std::abs(other.axis_x().dot(n)) + other.half_width_m * std::abs(other.axis_y().dot(n));
+    const double ra = ego.half_length_m * std::abs(fe.ax.dot(n)) + ego.half_width_m * std::abs(fe.ay.dot(n));
+    const double rb = other.half_length_m * std::abs(fo.ax.dot(n)) + other.half_width_m * std::abs(fo.ay.dot(n));
     const double c = d.dot(n), w = v.dot(n), r = ra + rb;
     // Need |c + w t| <= r.
     if (w == 0.0) {
@@ -165,10 +245,10 @@ std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vec
   long long k = std::max(0LL, static_cast<long long>(std::ceil(t_in / step_s - 1e-9)));
   for (; k <= kmax && static_cast<double>(k) * step_s <= t_out + step_s; ++k) {
     const double t = static_cast<double>(k) * step_s;
-    OrientedBox a = ego, b = other;
-    a.center += ego_velocity_mps * t;
-    b.center += other_velocity_mps * t;
-    if (overlaps(a, b)) return t;
+    detail::BoxFrame a = fe, b = fo;
+    a.center = ego.center + ego_velocity_mps * t;
+    b.center = other.center + other_velocity_mps * t;
+    if (detail::overlaps(a, b)) return t;
   }
   return std::nullopt;
 }

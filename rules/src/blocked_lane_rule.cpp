@@ -56,8 +56,8 @@ class BlockedLaneRule final : public Rule {
     std::size_t k_ref = 0;
     std::vector<std::size_t> tmp;
     for (std::size_t k = 0; k < states.size(); ++k) {
-      geo.lanes_at(states[k].box.center, tmp);
-      if (std::find(tmp.begin(), tmp.end(), *target) != tmp.end()) {
+      const auto& in = detail::state_lanes(ctx, k, tmp);
+      if (std::find(in.begin(), in.end(), *target) != in.end()) {
         k_ref = k;
         break;
       }

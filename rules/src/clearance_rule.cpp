@@ -4,6 +4,7 @@
 // static obstacles included, sets the measured clearance to 0, which always fails (the threshold is > 0).
 
 #include <algorithm>
+#include <cmath>
 
 #include "cf/rules/registry.hpp"
 #include "rule_util.hpp"
@@ -13,13 +14,6 @@ namespace {
 
 using cf::geometry::ClearanceResult;
 using cf::geometry::Rollout;
-
-Rollout prefix(const Rollout& r, std::size_t n) {
-  Rollout p;
-  p.substep_us = r.substep_us;
-  p.states.assign(r.states.begin(), r.states.begin() + static_cast<std::ptrdiff_t>(n));
-  return p;
-}
 
 std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
   std::vector<cf::geometry::OrientedBox> boxes;
@@ -45,11 +39,32 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
       lower[i] = std::min(lower[i], ego_windows[j].distance(w[j]));
     if (lower[i] < lower[best]) best = i;
   }
+  // upper = the minimum over the states of the exact distance to the best track. A plain minimum does not
+  // depend on the visiting order, so the state with the smallest lower bound (centre distance minus both
+  // bounding radii) goes first, and states whose bound exceeds the minimum so far by more than any rounding
+  // are skipped: the value is exact.
   double upper = detail::kInf;
   const auto& track = field.track(best);
-  for (const auto& s : r.states) {
-    const std::size_t k = std::min(detail::track_index(s.t_us, geo.substep_us()), track.boxes.size() - 1);
-    upper = std::min(upper, cf::geometry::distance(s.box, track.boxes[k]));
+  constexpr double kPruneSlack_m = 1e-6;
+  const std::size_t ns = r.states.size();
+  std::vector<double> lb(ns);
+  std::size_t k_first = 0;
+  auto box_at = [&](std::size_t q) -> const cf::geometry::OrientedBox& {
+    return track.boxes[std::min(detail::track_index(r.states[q].t_us, geo.substep_us()), track.boxes.size() - 1)];
+  };
+  for (std::size_t q = 0; q < ns; ++q) {
+    const auto& e = r.states[q].box;
+    const auto& b = box_at(q);
+    // Bounding radii sqrt(hl^2 + hw^2) (within an ulp of the half diagonals; the slack covers that).
+    const double re = std::sqrt(e.half_length_m * e.half_length_m + e.half_width_m * e.half_width_m);
+    const double rb = std::sqrt(b.half_length_m * b.half_length_m + b.half_width_m * b.half_width_m);
+    lb[q] = (e.center - b.center).norm() - re - rb;
+    if (lb[q] < lb[k_first]) k_first = q;
+  }
+  if (ns > 0) upper = std::min(upper, cf::geometry::distance(r.states[k_first].box, box_at(k_first)));
+  for (std::size_t q = 0; q < ns; ++q) {
+    if (q == k_first || lb[q] > upper + kPruneSlack_m) continue;
+    upper = std::min(upper, cf::geometry::distance(r.states[q].box, box_at(q)));
   }
   mask.assign(n, 0);
   // The slack only absorbs rounding between the AABB and the exact box distance.
@@ -103,14 +118,7 @@ class ClearanceRule final : public Rule {
     // monotone in the prefix length, so bisect on it.
     std::optional<std::int64_t> first = contact_us;
     if (dyn.min_distance_m < thr) {
-      std::size_t lo = 1, hi = ctx.rollout.states.size();
-      while (lo < hi) {
-        const std::size_t mid = (lo + hi) / 2;
-        if (geo.dynamic_field().clearance(prefix(ctx.rollout, mid), &dyn_mask).min_distance_m < thr)
-          hi = mid;
-        else
-          lo = mid + 1;
-      }
+      const std::size_t lo = geo.dynamic_field().first_prefix_below(ctx.rollout, thr, &dyn_mask);
       const std::int64_t t_dist = ctx.rollout.states[lo - 1].t_us;
       if (!first || t_dist < *first) first = t_dist;
     }

@@ -18,6 +18,17 @@ const char* to_string(Verdict v) {
   return "not_applicable";
 }
 
+StateLanes::StateLanes(const SceneContext& geo, const cf::geometry::Rollout& rollout)
+    : geo_(&geo), rollout_(&rollout), lanes_(rollout.states.size()), done_(rollout.states.size(), 0) {}
+
+const std::vector<std::size_t>& StateLanes::at(std::size_t k) const {
+  if (!done_.at(k)) {
+    geo_->lanes_at(rollout_->states[k].box.center, lanes_[k]);
+    done_[k] = 1;
+  }
+  return lanes_[k];
+}
+
 RuleEngine::RuleEngine(Registry registry, Thresholds thresholds)
     : registry_(std::move(registry)), thresholds_(thresholds) {}
 
@@ -38,7 +49,8 @@ CheckReport RuleEngine::check(const SceneContext& geo, const cf::scene::Scene& s
   if (geo.substep_us() != ro.substep_us || geo.sample_us() != ro.sample_us || geo.horizon_us() != ro.horizon_us)
     throw std::invalid_argument("RuleEngine::check: SceneContext built with a different rollout grid");
   const cf::geometry::Rollout ro_ego = rollout(scene, ego_ref_trajectory);
-  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_};
+  const StateLanes lanes(geo, ro_ego);
+  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_, &lanes};
   CheckReport report;
   report.executable = true;
   for (const auto& rule : registry_.rules()) {

@@ -4,39 +4,59 @@
 
 namespace cf::rules {
 
-std::string result_json(const RuleResult& r) {
-  std::string s;
-  s.append("{\"rule\":").append(json_string(r.rule));
-  s.append(",\"verdict\":").append(json_string(to_string(r.verdict)));
-  s.append(",\"measured\":").append(format_number(r.measured));
-  s.append(",\"threshold\":").append(format_number(r.threshold));
-  s.append(",\"unit\":").append(json_string(r.unit));
-  s.append(",\"first_violation_us\":")
-      .append(r.first_violation_us ? std::to_string(*r.first_violation_us) : std::string("null"));
+void append_result_json(std::string& s, const RuleResult& r) {
+  s.append("{\"rule\":");
+  append_json_string(s, r.rule);
+  s.append(",\"verdict\":");
+  append_json_string(s, to_string(r.verdict));
+  s.append(",\"measured\":");
+  append_number(s, r.measured);
+  s.append(",\"threshold\":");
+  append_number(s, r.threshold);
+  s.append(",\"unit\":");
+  append_json_string(s, r.unit);
+  s.append(",\"first_violation_us\":");
+  if (r.first_violation_us) s.append(std::to_string(*r.first_violation_us));
+  else s.append("null");
   s.append(",\"ids\":[");
   for (std::size_t i = 0; i < r.ids.size(); ++i) {
     if (i) s.push_back(',');
-    s.append(json_string(r.ids[i]));
+    append_json_string(s, r.ids[i]);
   }
-  s.append("],\"detail\":").append(json_string(r.detail));
+  s.append("],\"detail\":");
+  append_json_string(s, r.detail);
   s.append(",\"internal_error\":").append(r.internal_error ? "true" : "false");
   s.append(",\"evidence\":[");
   for (std::size_t i = 0; i < r.evidence.size(); ++i) {
     if (i) s.push_back(',');
-    s.append("[").append(format_number(r.evidence[i].first)).append(",");
-    s.append(format_number(r.evidence[i].second)).append("]");
+    s.push_back('[');
+    append_number(s, r.evidence[i].first);
+    s.push_back(',');
+    append_number(s, r.evidence[i].second);
+    s.push_back(']');
   }
   s.append("]}");
+}
+
+std::string result_json(const RuleResult& r) {
+  std::string s;
+  append_result_json(s, r);
   return s;
 }
 
-std::string results_json(const std::vector<RuleResult>& results) {
-  std::string s = "[";
+void append_results_json(std::string& s, const std::vector<RuleResult>& results) {
+  s.push_back('[');
   for (std::size_t i = 0; i < results.size(); ++i) {
     if (i) s.push_back(',');
-    s.append(result_json(results[i]));
+    append_result_json(s, results[i]);
   }
   s.push_back(']');
+}
+
+std::string results_json(const std::vector<RuleResult>& results) {
+  std::string s;
+  s.reserve(512 * results.size() + 2);
+  append_results_json(s, results);
   return s;
 }
 

@@ -84,6 +84,14 @@ inline std::size_t track_index(std::int64_t t_us, std::int64_t substep_us) {
   return static_cast<std::size_t>(t_us / substep_us);
 }
 
+/// Lanes containing the centre of dense state k (SceneContext::lanes_at), from the check's memo when there
+/// is one, else computed into `tmp`.
+inline const std::vector<std::size_t>& state_lanes(const CheckContext& ctx, std::size_t k, std::vector<std::size_t>& tmp) {
+  if (ctx.state_lanes) return ctx.state_lanes->at(k);
+  ctx.geo.lanes_at(ctx.rollout.states[k].box.center, tmp);
+  return tmp;
+}
+
 /// A result pre-filled with name, threshold and unit.
 inline RuleResult make_result(std::string_view name, double threshold, const char* unit) {
   RuleResult r;

@@ -20,6 +20,9 @@ using cf::scene::MarkingType;
 double Aabb::distance(const Aabb& o) const {
   const double dx = std::max({0.0, o.min.x() - max.x(), min.x() - o.max.x()});
   const double dy = std::max({0.0, o.min.y() - max.y(), min.y() - o.max.y()});
+  // hypot(0, y) == y and hypot(x, 0) == x exactly (both >= 0 here): skip the costly call then.
+  if (dx == 0.0) return dy;
+  if (dy == 0.0) return dx;
   return std::hypot(dx, dy);
 }
 
@@ -106,10 +109,41 @@ std::optional<std::size_t> SceneContext::lane_by_id(const std::string& id) const
   return std::nullopt;
 }
 
+namespace {
+int ring_bucket(double y, double y_min, double inv_h, int buckets) {
+  // Monotone in y (subtraction, scaling by a positive factor and floor all are), clamped.
+  if (buckets <= 1) return 0;
+  return std::clamp(static_cast<int>(std::floor((y - y_min) * inv_h)), 0, buckets - 1);
+}
+}  // namespace
+
+bool SceneContext::lane_contains(std::size_t lane, const Eigen::Vector2d& q) const {
+  const auto& v = lanes_[lane].area.vertices;
+  const std::size_t n = v.size();
+  if (n < 3) return false;
+  const RingIndex& ix = lane_rings_[lane];
+  // An edge toggles only when min(a.y, b.y) <= q.y < max(a.y, b.y), so only when q.y lies in the ring's
+  // y-range and the edge is listed in q.y's bucket; the others cannot change the parity.
+  if (!(q.y() >= ix.y_min && q.y() <= ix.y_max)) return false;
+  const int b = ring_bucket(q.y(), ix.y_min, ix.inv_h, ix.buckets);
+  bool inside = false;
+  for (int k = ix.start[static_cast<std::size_t>(b)]; k < ix.start[static_cast<std::size_t>(b) + 1]; ++k) {
+    const std::size_t i = static_cast<std::size_t>(ix.edges[static_cast<std::size_t>(k)]);
+    const std::size_t j = i == 0 ? n - 1 : i - 1;
+    const Eigen::Vector2d& a = v[i];
+    const Eigen::Vector2d& c = v[j];
+    if ((a.y() > q.y()) != (c.y() > q.y())) {
+      const double x = a.x() + (q.y() - a.y()) * (c.x() - a.x()) / (c.y() - a.y());
+      if (q.x() < x) inside = !inside;
+    }
+  }
+  return inside;
+}
+
 void SceneContext::lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& out) const {
   out.clear();
   for (std::size_t i = 0; i < lanes_.size(); ++i)
-    if (lanes_[i].box.contains(q) && point_in_ring(lanes_[i].area, q)) out.push_back(i);
+    if (lanes_[i].box.contains(q) && lane_contains(i, q)) out.push_back(i);
 }
 
 std::optional<std::size_t> SceneContext::best_lane_at(const Eigen::Vector2d& q, double yaw_rad) const {
@@ -202,6 +236,39 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       g.area.vertices.insert(g.area.vertices.end(), lane.right.polyline.rbegin(), lane.right.polyline.rend());
     }
     g.box = aabb_of(g.area.vertices);
+    {
+      RingIndex ix;
+      const auto& v = g.area.vertices;
+      const std::size_t n = v.size();
+      if (n >= 3) {
+        ix.y_min = g.box.min.y();
+        ix.y_max = g.box.max.y();
+        ix.buckets = static_cast<int>(std::min<std::size_t>(n, 256));
+        const double span = ix.y_max - ix.y_min;
+        if (!(span > 0.0) || !std::isfinite(span)) ix.buckets = 1;
+        ix.inv_h = ix.buckets > 1 ? static_cast<double>(ix.buckets) / span : 0.0;
+        std::vector<int> count(static_cast<std::size_t>(ix.buckets) + 1, 0);
+        for (int pass = 0; pass < 2; ++pass) {
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t j = i == 0 ? n - 1 : i - 1;
+            const double lo = std::min(v[i].y(), v[j].y()), hi = std::max(v[i].y(), v[j].y());
+            if (!(lo <= hi)) continue;  // NaN vertex: its edge never toggles (comparisons with NaN are false)
+            for (int b = ring_bucket(lo, ix.y_min, ix.inv_h, ix.buckets); b <= ring_bucket(hi, ix.y_min, ix.inv_h, ix.buckets);
+                 ++b) {
+              if (pass == 0) ++count[static_cast<std::size_t>(b) + 1];
+              else ix.edges[static_cast<std::size_t>(ix.start[static_cast<std::size_t>(b)] + count[static_cast<std::size_t>(b)]++)] = static_cast<int>(i);
+            }
+          }
+          if (pass == 0) {
+            ix.start = count;
+            for (std::size_t b = 1; b < ix.start.size(); ++b) ix.start[b] += ix.start[b - 1];
+            ix.edges.assign(static_cast<std::size_t>(ix.start.back()), 0);
+            std::fill(count.begin(), count.end(), 0);
+          }
+        }
+      }
+      c.lane_rings_.push_back(std::move(ix));
+    }
     c.lanes_.push_back(std::move(g));
     for (const auto* side : {&lane.left, &lane.right}) {
       const bool forbidden_somewhere = cf::scene::crossing_forbidden(side->marking, true) ||

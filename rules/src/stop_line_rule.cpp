@@ -54,8 +54,7 @@ class StopLineRule final : public Rule {
         aligned[k] = Eigen::Vector2d(std::cos(box.yaw_rad), std::sin(box.yaw_rad)).dot(sl.approach_dir) > 0;
         bool inl = sl.lane_geo.empty();
         if (!inl) {
-          geo.lanes_at(box.center, tmp);
-          for (const std::size_t li : tmp)
+          for (const std::size_t li : detail::state_lanes(ctx, k, tmp))
             inl = inl || std::binary_search(sl.lane_geo.begin(), sl.lane_geo.end(), li);
         }
         in_lane[k] = inl;

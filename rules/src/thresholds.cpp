@@ -185,16 +185,41 @@ cf::Result<Thresholds> load_thresholds_file(const std::string& path) {
 }
 
 std::string format_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  if (v == 0.0) return "0";  // also folds -0
+  std::string out;
+  append_number(out, v);
+  return out;
+}
+
+void append_number(std::string& out, double v) {
+  if (!std::isfinite(v)) {
+    out.append("null");
+    return;
+  }
+  if (v == 0.0) {  // also folds -0
+    out.push_back('0');
+    return;
+  }
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
+  out.append(buf, res.ptr);
 }
 
 std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (const char c : s) {
+  std::string out;
+  append_json_string(out, s);
+  return out;
+}
+
+void append_json_string(std::string& out, std::string_view s) {
+  out.push_back('"');
+  std::size_t plain = 0;  // length of the prefix that needs no escape, appended in one piece
+  while (plain < s.size()) {
+    const unsigned char c = static_cast<unsigned char>(s[plain]);
+    if (c < 0x20 || c == '"' || c == '\\') break;
+    ++plain;
+  }
+  out.append(s.data(), plain);
+  for (const char c : s.substr(plain)) {
     switch (c) {
       case '"': out += "\\\""; break;
       case '\\': out += "\\\\"; break;
@@ -211,7 +236,7 @@ std::string json_string(const std::string& s) {
         }
     }
   }
-  return out + "\"";
+  out.push_back('"');
 }
 
 std::string thresholds_json(const Thresholds& t_in) {

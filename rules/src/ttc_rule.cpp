@@ -42,12 +42,11 @@ class TtcRule final : public Rule {
     const auto& states = ctx.rollout.states;
     // Own lanes and lanes moved into.
     std::vector<std::size_t> origin, entered, tmp;
-    geo.lanes_at(states.front().box.center, origin);
+    origin = detail::state_lanes(ctx, 0, tmp);
     if (ctx.intent.target_lane_id)
       if (const auto li = geo.lane_by_id(*ctx.intent.target_lane_id)) entered.push_back(*li);
-    for (const auto& s : states) {
-      geo.lanes_at(s.box.center, tmp);
-      for (const std::size_t li : tmp)
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      for (const std::size_t li : detail::state_lanes(ctx, k, tmp))
         if (std::find(origin.begin(), origin.end(), li) == origin.end()) entered.push_back(li);
     }
     std::vector<std::size_t> own;
@@ -55,6 +54,17 @@ class TtcRule final : public Rule {
       if (std::find(entered.begin(), entered.end(), li) == entered.end()) own.push_back(li);
     const bool ego_in_no_lane = origin.empty();
 
+    // Bounding radius per agent, memoised on the box extents (hypot is costly and the extents of a track
+    // are normally constant).
+    struct Radius {
+      double hl = -1.0, hw = -1.0, r = 0.0;
+    };
+    std::vector<Radius> radius(geo.agents().size());
+    auto radius_of = [&](std::size_t i, const OrientedBox& b) {
+      Radius& c = radius[i];
+      if (!(c.hl == b.half_length_m && c.hw == b.half_width_m)) c = {b.half_length_m, b.half_width_m, std::hypot(b.half_length_m, b.half_width_m)};
+      return c.r;
+    };
     double best = detail::kInf;
     int best_agent = -1;
     std::optional<std::int64_t> first;
@@ -70,6 +80,9 @@ class TtcRule final : public Rule {
         const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
         const Eigen::Vector2d vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
         const Eigen::Vector2d rel = b.center - e.center;
+        // Cheap broad phase first (both tests only skip the agent, so their order does not matter).
+        const double rb = radius_of(i, b);
+        if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) continue;
         if (rel.dot(ex) < 0) {  // behind the ego: skip when in the ego's own lane
           bool in_own = false;
           if (ego_in_no_lane) {
@@ -81,8 +94,6 @@ class TtcRule final : public Rule {
           }
           if (in_own) continue;
         }
-        const double rb = std::hypot(b.half_length_m, b.half_width_m);
-        if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) continue;
         const auto ttc = cf::geometry::time_to_collision(e, ve, b, vb, tc.projection_horizon_s, tc.step_s);
         if (!ttc) continue;
         if (*ttc < best) {

@@ -23,12 +23,12 @@ class WrongWayRule final : public Rule {
     RuleResult r = detail::make_result(name(), wc.max_distance_m, "m");
     const auto& geo = ctx.geo;
     const auto& states = ctx.rollout.states;
-    std::vector<std::size_t> in;
+    std::vector<std::size_t> buf;
     bool ever_in_lane = false;
     double dist = 0.0;
     for (std::size_t k = 0; k < states.size(); ++k) {
       const auto& b = states[k].box;
-      geo.lanes_at(b.center, in);
+      const std::vector<std::size_t>& in = detail::state_lanes(ctx, k, buf);
       if (in.empty()) continue;
       ever_in_lane = true;
       if (k + 1 == states.size()) break;

@@ -2,8 +2,9 @@
 // options: no clocks, no unordered iteration, numbers printed shortest-round-trip.
 #include "cf/core/generate.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <sstream>
+#include <string_view>
 #include <stdexcept>
 
 #include "cf/core/action_labels.hpp"
@@ -41,25 +42,40 @@ Target8 sample_targets(const scene::Trajectory& traj, const Pose2& origin) {
   return t;
 }
 
-std::string point_json(const Eigen::Vector2d& p) { return "[" + format_number(p.x()) + "," + format_number(p.y()) + "]"; }
+using rules::append_json_string;
+using rules::append_number;
 
-std::string path_json(const std::array<Eigen::Vector2d, 8>& path) {
-  std::string s = "[";
-  for (int k = 0; k < kTargets; ++k) s += (k ? "," : "") + point_json(path[k]);
-  return s + "]";
-}
-std::string numbers_json(const std::array<double, 8>& v) {
-  std::string s = "[";
-  for (int k = 0; k < kTargets; ++k) s += (k ? "," : "") + format_number(v[k]);
-  return s + "]";
+void append_point_json(std::string& s, const Eigen::Vector2d& p) {
+  s.push_back('[');
+  append_number(s, p.x());
+  s.push_back(',');
+  append_number(s, p.y());
+  s.push_back(']');
 }
 
+void append_path_json(std::string& s, const std::array<Eigen::Vector2d, 8>& path) {
+  s.push_back('[');
+  for (int k = 0; k < kTargets; ++k) {
+    if (k) s.push_back(',');
+    append_point_json(s, path[k]);
+  }
+  s.push_back(']');
+}
+void append_numbers_json(std::string& s, const std::array<double, 8>& v) {
+  s.push_back('[');
+  for (int k = 0; k < kTargets; ++k) {
+    if (k) s.push_back(',');
+    append_number(s, v[k]);
+  }
+  s.push_back(']');
+}
+
+// One decimal, fixed: to_chars with a precision prints exactly what a fixed ostream with precision 1 prints
+// in the C locale, without constructing a stream.
 std::string fmt1(double v) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(1);
-  os << v;
-  return os.str();
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1);
+  return std::string(buf, r.ptr);
 }
 
 /// Short DriveLM-style planning prompt from the cues (deterministic text).
@@ -118,19 +134,28 @@ std::string route_prior_json(const scene::Scene& sc, const Pose2& origin) {
     const double sk = s0 + 4.0 * k;
     if (sk > f.length_m() + 1e-9) break;
     const Pose2 p = to_ego_frame(origin, Pose2{f.point_at(sk), 0.0});
-    s += (k ? "," : "") + point_json(p.position);
+    if (k) s.push_back(',');
+    append_point_json(s, p.position);
   }
   return s + "]";
 }
 
-std::string kinematics_json(const KinematicsReport& k, const Candidate& c) {
-  return "{\"min_speed_mps\":" + format_number(k.min_speed_mps) + ",\"max_speed_mps\":" + format_number(k.max_speed_mps) +
-         ",\"max_accel_mps2\":" + format_number(k.max_accel_mps2) + ",\"max_decel_mps2\":" +
-         format_number(k.max_decel_mps2) + ",\"max_abs_jerk_mps3\":" + format_number(k.max_abs_jerk_mps3) +
-         ",\"max_abs_curvature_inv_m\":" + format_number(k.max_abs_curvature_inv_m) + ",\"bounds\":{\"max_accel_mps2\":" +
-         format_number(c.limits.max_accel_mps2) + ",\"max_decel_mps2\":" + format_number(c.limits.max_decel_mps2) +
-         ",\"max_jerk_mps3\":" + format_number(c.limits.max_jerk_mps3) + ",\"max_curvature_inv_m\":" +
-         format_number(c.curvature_max_inv_m) + "}}";
+void append_kinematics_json(std::string& s, const KinematicsReport& k, const Candidate& c) {
+  auto field = [&](const char* key_with_prefix, double v) {
+    s.append(key_with_prefix);
+    append_number(s, v);
+  };
+  field("{\"min_speed_mps\":", k.min_speed_mps);
+  field(",\"max_speed_mps\":", k.max_speed_mps);
+  field(",\"max_accel_mps2\":", k.max_accel_mps2);
+  field(",\"max_decel_mps2\":", k.max_decel_mps2);
+  field(",\"max_abs_jerk_mps3\":", k.max_abs_jerk_mps3);
+  field(",\"max_abs_curvature_inv_m\":", k.max_abs_curvature_inv_m);
+  field(",\"bounds\":{\"max_accel_mps2\":", c.limits.max_accel_mps2);
+  field(",\"max_decel_mps2\":", c.limits.max_decel_mps2);
+  field(",\"max_jerk_mps3\":", c.limits.max_jerk_mps3);
+  field(",\"max_curvature_inv_m\":", c.curvature_max_inv_m);
+  s.append("}}");
 }
 
 std::vector<std::string> failed_rules(const std::vector<rules::RuleResult>& rs) {
@@ -228,29 +253,61 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
     t.fallback_used = !t.executable;
     t.failed_rules = failed_rules(c.report.results);
     const Target8& tgt = t.fallback_used ? fb_checked.target : c.target;
+    // Appended piece by piece into one buffer (no temporaries); the text is the same as concatenating
+    // json_string / format_number results.
     std::string j;
-    j.reserve(8192);
-    j += "{\"format\":\"cfgen.tuple\",\"version\":1,\"tuple_id\":" +
-         json_string(sc.id + "#" + std::to_string(index) + ":" + t.class_id);
+    j.reserve(common.size() + tail.size() + (t.fallback_used ? fallback_block.size() : 0) + 8192);
+    j += "{\"format\":\"cfgen.tuple\",\"version\":1,\"tuple_id\":";
+    append_json_string(j, sc.id + "#" + std::to_string(index) + ":" + t.class_id);
     j += common;
-    j += ",\"instruction\":{\"text\":" + json_string(std::string(cls.text)) + ",\"class_id\":" + json_string(t.class_id) +
-         ",\"class_no\":" + std::to_string(cls.number) + ",\"group\":" + json_string(std::string(to_string(cls.group))) +
-         ",\"maneuver\":" + json_string(std::string(to_string(cand.maneuver))) +
-         ",\"modulation\":" + json_string(std::string(to_string(cls.modulation)));
-    if (cand.side) j += ",\"side\":" + json_string(std::string(to_string(*cand.side)));
+    j += ",\"instruction\":{\"text\":";
+    append_json_string(j, cls.text);
+    j += ",\"class_id\":";
+    append_json_string(j, t.class_id);
+    j += ",\"class_no\":";
+    j += std::to_string(cls.number);
+    j += ",\"group\":";
+    append_json_string(j, to_string(cls.group));
+    j += ",\"maneuver\":";
+    append_json_string(j, to_string(cand.maneuver));
+    j += ",\"modulation\":";
+    append_json_string(j, to_string(cls.modulation));
+    if (cand.side) {
+      j += ",\"side\":";
+      append_json_string(j, to_string(*cand.side));
+    }
     j += "}";
-    j += ",\"origin\":" + std::string(reference ? "\"reference\"" : "\"counterfactual\"");
-    j += ",\"path\":" + path_json(tgt.path) + ",\"speed\":" + numbers_json(tgt.speed) + ",\"yaw\":" + numbers_json(tgt.yaw);
-    j += ",\"executable\":" + std::string(t.executable ? "true" : "false");
-    j += ",\"fallback_used\":" + std::string(t.fallback_used ? "true" : "false");
-    j += ",\"activation\":" + json_string(activation);
-    j += ",\"candidate\":{\"path\":" + path_json(c.target.path) + ",\"speed\":" + numbers_json(c.target.speed) +
-         ",\"yaw\":" + numbers_json(c.target.yaw) + ",\"note\":" + json_string(cand.note);
-    if (cand.intent.target_lane_id) j += ",\"target_lane_id\":" + json_string(*cand.intent.target_lane_id);
-    j += ",\"kinematics\":" + kinematics_json(measure_kinematics(cand.trajectory), cand) + "}";
-    j += ",\"rules\":" + rules::results_json(c.report.results);
-    j += ",\"fallback\":" + (t.fallback_used ? fallback_block : std::string("null"));
-    if (reference) j += ",\"reference_rules_executable\":" + std::string(c.report.executable ? "true" : "false");
+    j += reference ? ",\"origin\":\"reference\"" : ",\"origin\":\"counterfactual\"";
+    j += ",\"path\":";
+    append_path_json(j, tgt.path);
+    j += ",\"speed\":";
+    append_numbers_json(j, tgt.speed);
+    j += ",\"yaw\":";
+    append_numbers_json(j, tgt.yaw);
+    j += t.executable ? ",\"executable\":true" : ",\"executable\":false";
+    j += t.fallback_used ? ",\"fallback_used\":true" : ",\"fallback_used\":false";
+    j += ",\"activation\":";
+    append_json_string(j, activation);
+    j += ",\"candidate\":{\"path\":";
+    append_path_json(j, c.target.path);
+    j += ",\"speed\":";
+    append_numbers_json(j, c.target.speed);
+    j += ",\"yaw\":";
+    append_numbers_json(j, c.target.yaw);
+    j += ",\"note\":";
+    append_json_string(j, cand.note);
+    if (cand.intent.target_lane_id) {
+      j += ",\"target_lane_id\":";
+      append_json_string(j, *cand.intent.target_lane_id);
+    }
+    j += ",\"kinematics\":";
+    append_kinematics_json(j, measure_kinematics(cand.trajectory), cand);
+    j += "}";
+    j += ",\"rules\":";
+    rules::append_results_json(j, c.report.results);
+    j += ",\"fallback\":";
+    j += t.fallback_used ? fallback_block : std::string_view("null");
+    if (reference) j += c.report.executable ? ",\"reference_rules_executable\":true" : ",\"reference_rules_executable\":false";
     j += tail;
     t.json = std::move(j);
     out.tuples.push_back(std::move(t));

@@ -1,8 +1,12 @@
 #include "cf/core/planner.hpp"
 
 #include <algorithm>
+#include <array>
+#include <charconv>
 #include <cmath>
-#include <sstream>
+#include <cstring>
+#include <limits>
+#include <utility>
 
 #include "planner_detail.hpp"
 
@@ -89,15 +93,55 @@ double smoothed_curvature(const geometry::FrenetFrame& path, double s) {
   return wrap_angle(h2 - h1) / 2.0;
 }
 
+namespace {
+
+constexpr double kCurveReach_m = 150.0;  // curvature look-ahead of the planner (1 m grid)
+
+/// smoothed_curvature(path, s) for s = s0, s0 + 1, ... while s <= s0 + kCurveReach_m (s accumulated by
+/// += 1.0, as both users iterate). Every candidate of a scene asks for the same route path and start, so
+/// the values are memoised per thread on the exact bits of (polyline, s0): the function is pure, so a hit
+/// returns what a fresh evaluation would. The reference is valid until the next call on this thread.
+const std::vector<double>& curvature_grid(const geometry::FrenetFrame& path, double s0) {
+  struct Entry {
+    bool used = false;
+    double s0 = 0.0;
+    Polyline2 line;
+    std::vector<double> k;
+  };
+  thread_local std::array<Entry, 4> cache;
+  thread_local std::size_t next = 0;
+  const Polyline2& line = path.polyline();
+  auto same_bits = [](const void* a, const void* b, std::size_t n) { return n == 0 || std::memcmp(a, b, n) == 0; };
+  for (const Entry& e : cache)
+    if (e.used && same_bits(&e.s0, &s0, sizeof s0) && e.line.size() == line.size() &&
+        same_bits(e.line.data(), line.data(), line.size() * sizeof(Eigen::Vector2d)))
+      return e.k;
+  Entry& e = cache[next];
+  next = (next + 1) % cache.size();
+  e.used = false;
+  e.k.clear();
+  for (double s = s0; s <= s0 + kCurveReach_m; s += 1.0) e.k.push_back(smoothed_curvature(path, s));
+  e.line = line;
+  e.s0 = s0;
+  e.used = true;
+  return e.k;
+}
+
+}  // namespace
+
 geometry::FrenetFrame straight_before_tight_curve(const geometry::FrenetFrame& path, double s_from,
                                                   const PlannerOptions& o, bool* cut) {
   *cut = false;
   double s_cut = -1.0;
-  for (double s = s_from; s <= s_from + 150.0; s += 1.0)
-    if (std::abs(smoothed_curvature(path, s)) > o.lateral_max_base_curvature_inv_m) {
-      s_cut = std::max(s - 2.0, s_from + 1.0);
-      break;
-    }
+  {
+    const std::vector<double>& k = curvature_grid(path, s_from);
+    double s = s_from;
+    for (std::size_t i = 0; i < k.size(); ++i, s += 1.0)
+      if (std::abs(k[i]) > o.lateral_max_base_curvature_inv_m) {
+        s_cut = std::max(s - 2.0, s_from + 1.0);
+        break;
+      }
+  }
   if (s_cut < 0.0) return path;
   Polyline2 pl;
   double acc = 0.0;
@@ -118,21 +162,42 @@ geometry::FrenetFrame straight_before_tight_curve(const geometry::FrenetFrame& p
 AccelLaw curve_speed_law(const geometry::FrenetFrame& path, double s0, const PlannerOptions& o) {
   // Smoothed curvature (chord headings over +-2 m) every metre ahead, and its speed limit.
   std::vector<double> vmax;
-  const double reach = 150.0;
-  for (double s = s0; s <= s0 + reach; s += 1.0) {
-    const double k = std::abs(smoothed_curvature(path, s));
+  for (const double k_signed : curvature_grid(path, s0)) {
+    const double k = std::abs(k_signed);
     vmax.push_back(k > 1e-4 ? std::sqrt(o.curve_lat_max_accel_mps2 / k) : 1e9);
   }
-  return [vmax, o](const LonState& st) {
-    double a = o.limits.max_accel_mps2;
-    const double v = st.v_mps;
-    for (std::size_t i = 0; i < vmax.size(); ++i) {
-      const double ds = static_cast<double>(i) - st.s_m;
-      if (ds < -0.5) continue;
-      if (v <= vmax[i]) continue;
-      const double need = (vmax[i] * vmax[i] - v * v) / (2.0 * std::max(ds, 0.5));
-      a = std::min(a, need);
+  // The law runs at every integration step (400 per profile), so it only visits the points that can bind:
+  // a point with limit vmax[i] contributes only when v > vmax[i]. `tight` keeps the points below the
+  // straight-road sentinel (in index order); the others are visited only when v exceeds their smallest
+  // limit (never in practice), which gives exactly the result of the full scan.
+  std::vector<std::pair<double, double>> tight;  // (index, vmax)
+  double loose_min = std::numeric_limits<double>::infinity();
+  double tight_min = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < vmax.size(); ++i) {
+    if (vmax[i] < 1e9) {
+      tight.emplace_back(static_cast<double>(i), vmax[i]);
+      tight_min = std::min(tight_min, vmax[i]);
+    } else {
+      loose_min = std::min(loose_min, vmax[i]);
     }
+  }
+  const double a_max = o.limits.max_accel_mps2;
+  return [vmax = std::move(vmax), tight = std::move(tight), loose_min, tight_min, a_max](const LonState& st) {
+    double a = a_max;
+    const double v = st.v_mps;
+    auto bind = [&](double fi, double vm) {
+      const double ds = fi - st.s_m;
+      if (ds < -0.5) return;
+      if (v <= vm) return;
+      const double need = (vm * vm - v * v) / (2.0 * std::max(ds, 0.5));
+      a = std::min(a, need);
+    };
+    if (v > loose_min) {  // the full scan
+      for (std::size_t i = 0; i < vmax.size(); ++i) bind(static_cast<double>(i), vmax[i]);
+      return a;
+    }
+    if (!(v > tight_min)) return a;  // no point binds (also NaN: the full scan leaves a unchanged too)
+    for (const auto& [fi, vm] : tight) bind(fi, vm);
     return a;
   };
 }
@@ -184,12 +249,12 @@ using namespace detail;
 
 namespace {
 
+// One decimal, fixed (to_chars with a precision prints exactly what printf("%.1f") / a fixed ostream with
+// precision 1 print in the C locale, without constructing a stream).
 std::string fmt(double v) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(1);
-  os << v;
-  return os.str();
+  char buf[400];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1);
+  return std::string(buf, r.ptr);
 }
 
 const AdjacentLane& adjacent(const SceneCues& c, Side s) { return s == Side::kLeft ? c.left : c.right; }

@@ -45,8 +45,17 @@ class ObstacleField {
   /// dense states is tunnelling-free (swept hulls, refined by bisection where they hit).
   ClearanceResult clearance(const Rollout& ego, const std::vector<char>* mask = nullptr) const;
 
+  /// The shortest prefix length n (1 <= n <= states) such that clearance() of the rollout cut to its first
+  /// n dense states has min_distance_m < threshold_m, or 0 when even the whole rollout stays at or above
+  /// it. Exactly what bisecting clearance() over prefixes gives, without copying the prefixes or running
+  /// their contact searches.
+  std::size_t first_prefix_below(const Rollout& ego, double threshold_m, const std::vector<char>* mask = nullptr) const;
+
  private:
   struct Impl;
+  struct EgoView;
+  void min_distance(const EgoView& ego, const std::vector<char>* mask, ClearanceResult& res,
+                    std::vector<double>* memo = nullptr) const;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -50,6 +50,22 @@ struct CandidateIntent {
   bool reverse_allowed = false;               ///< reversing is part of the instruction (informative)
 };
 
+/// Per-candidate memo of SceneContext::lanes_at at the rollout's dense state centres (several rules need
+/// them). Filled lazily by `at`; one per check call (not thread-safe).
+class StateLanes {
+ public:
+  StateLanes(const SceneContext& geo, const cf::geometry::Rollout& rollout);
+  /// Exactly what geo.lanes_at(rollout.states[k].box.center) returns. The reference stays valid for the
+  /// lifetime of this object.
+  const std::vector<std::size_t>& at(std::size_t k) const;
+
+ private:
+  const SceneContext* geo_;
+  const cf::geometry::Rollout* rollout_;
+  mutable std::vector<std::vector<std::size_t>> lanes_;
+  mutable std::vector<char> done_;
+};
+
 /// Everything a rule may read. All references outlive the check call.
 struct CheckContext {
   const cf::scene::Scene& scene;
@@ -58,6 +74,9 @@ struct CheckContext {
   const cf::scene::Trajectory& trajectory;  ///< the candidate, reference point, t = 0..horizon
   const CandidateIntent& intent;
   const Thresholds& thresholds;
+  /// Lanes at the dense state centres (memo shared by the rules of one check), or nullptr: then rules call
+  /// geo.lanes_at themselves (same result).
+  const StateLanes* state_lanes = nullptr;
 };
 
 /// A check. Stateless: `check` is const and thread-safe; it never reads files, prints or touches globals.

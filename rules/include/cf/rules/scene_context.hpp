@@ -143,6 +143,16 @@ class SceneContext {
   std::vector<std::size_t> static_agents_;
   std::unique_ptr<cf::geometry::DrivableArea> drivable_;
   std::vector<LaneGeo> lanes_;
+  /// Per lane area: its ring edges bucketed by y, so that the crossing-number test of lanes_at only visits
+  /// the edges whose y-range can contain the query (the result is the same as point_in_ring's).
+  struct RingIndex {
+    double y_min = 0.0, y_max = -1.0, inv_h = 0.0;
+    int buckets = 0;
+    std::vector<int> start;  ///< CSR offsets, size buckets + 1
+    std::vector<int> edges;  ///< edge i joins vertices i and i - 1 (n - 1 for i = 0), ascending per bucket
+  };
+  std::vector<RingIndex> lane_rings_;
+  bool lane_contains(std::size_t lane, const Eigen::Vector2d& q) const;
   std::vector<BoundaryGeo> boundaries_;
   std::vector<StopLineGeo> stop_lines_;
   std::vector<VruZone> vru_zones_;

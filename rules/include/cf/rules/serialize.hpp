@@ -2,6 +2,7 @@
 // JSON forms of thresholds and results (deterministic: fixed key order, shortest round-trip numbers).
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "cf/base/result.hpp"
@@ -26,12 +27,18 @@ std::string thresholds_digest(const Thresholds& t);
 std::string format_number(double v);
 /// JSON string literal with escapes.
 std::string json_string(const std::string& s);
+/// Append forms of format_number / json_string (same text, no temporary strings).
+void append_number(std::string& out, double v);
+void append_json_string(std::string& out, std::string_view s);
 
 /// One result as a JSON object with keys, in order: rule, verdict, measured (null = +infinity), threshold,
 /// unit, first_violation_us (null when absent), ids, detail, internal_error, evidence ([[a, b], ...]).
 std::string result_json(const RuleResult& r);
 /// A JSON array of result_json objects.
 std::string results_json(const std::vector<RuleResult>& results);
+/// Append forms of result_json / results_json (same text).
+void append_result_json(std::string& out, const RuleResult& r);
+void append_results_json(std::string& out, const std::vector<RuleResult>& results);
 
 /// Lower-case hex SHA-256 of a byte string.
 std::string sha256_hex(const std::string& bytes);
