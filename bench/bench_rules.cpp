@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <string>
 
 #include "cf/rules/engine.hpp"
 
@@ -116,15 +117,16 @@ Scene make_scene() {
   return s;
 }
 
-// Lane change from lane05 into lane06 over 4 s at 10 m/s, sampled at 0.5 s.
-cf::scene::Trajectory make_candidate() {
+// Lane change from lane05 into lane06 over 4 s at 10 m/s, sampled at 0.5 s (or, with change = false, keeping
+// lane05, whose 40 m ahead are clear: an executable candidate).
+cf::scene::Trajectory make_candidate(bool change = true) {
   cf::scene::Trajectory t;
   const double y0 = 5.5 * kLaneWidth;
   for (int k = 0; k <= 8; ++k) {
     const double ts = 0.5 * k;
     const double f = std::min(1.0, ts / 3.0);
-    const double y = y0 + kLaneWidth * (3 * f * f - 2 * f * f * f);
-    const double dy = ts < 3.0 ? kLaneWidth * (6 * f - 6 * f * f) / 3.0 : 0.0;
+    const double y = y0 + (change ? kLaneWidth * (3 * f * f - 2 * f * f * f) : 0.0);
+    const double dy = change && ts < 3.0 ? kLaneWidth * (6 * f - 6 * f * f) / 3.0 : 0.0;
     cf::Pose2 p;
     p.position = {10.0 * ts, y};
     p.yaw_rad = std::atan2(dy, 10.0);
@@ -138,19 +140,26 @@ void BM_CheckCandidateAllRules(benchmark::State& state) {
   const cf::rules::Thresholds th;
   const auto geo = cf::rules::SceneContext::build(scene, th);
   const cf::rules::RuleEngine engine(cf::rules::builtin_rules(th), th);
-  const auto traj = make_candidate();
+  const bool change = state.range(0) == 1;
+  const auto traj = make_candidate(change);
   cf::rules::CandidateIntent intent;
-  intent.target_lane_id = "lane06";
-  bool executable = false;
+  if (change) intent.target_lane_id = "lane06";
+  // The candidate's verdict, computed once outside the timed loop (it is the same every iteration): the lane
+  // change (arg 1) meets a21 in lane06, so safety.clearance and safety.ttc fail and their first-violation
+  // searches are part of what is timed; keeping the lane (arg 0) passes every rule.
+  const auto once = engine.check(geo, scene, traj, intent);
+  std::string failed;
+  for (const auto& r : once.results)
+    if (r.verdict == cf::rules::Verdict::kFail) failed += (failed.empty() ? "" : ",") + r.rule;
   for (auto _ : state) {
-    const auto rep = engine.check(geo, scene, traj, intent);
-    executable = rep.executable;
-    benchmark::DoNotOptimize(executable);
+    auto rep = engine.check(geo, scene, traj, intent);
+    benchmark::DoNotOptimize(rep);
   }
   state.SetItemsProcessed(state.iterations());
-  state.counters["executable"] = executable ? 1.0 : 0.0;
+  state.counters["executable"] = once.executable ? 1.0 : 0.0;
+  state.SetLabel("fails: " + (failed.empty() ? std::string("none") : failed));
 }
-BENCHMARK(BM_CheckCandidateAllRules)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckCandidateAllRules)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 // Per-rule cost on the same candidate.
 void BM_SingleRule(benchmark::State& state) {
