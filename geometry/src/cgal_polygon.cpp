@@ -81,19 +81,28 @@ bool ring_less(const Polygon2& a, const Polygon2& b) {
 }  // namespace
 
 std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons) {
-  CGAL::Polygon_set_2<Epeck> all;
+  // Aggregated union (CGAL's divide-and-conquer join over all pieces at once): joining the pieces one by one
+  // re-sweeps the growing arrangement for every piece, quadratic in the number of lane polygons.
+  std::vector<CGAL::Polygon_with_holes_2<Epeck>> pieces;
+  pieces.reserve(polygons.size());
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     const auto& pw = polygons[i];
     if (auto why = simplicity_problem(pw.outer))
       throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " outer ring: " + *why);
+    if (pw.holes.empty()) {
+      pieces.emplace_back(to_cgal<Epeck>(oriented(pw.outer, true)));
+      continue;
+    }
     CGAL::Polygon_set_2<Epeck> piece(to_cgal<Epeck>(oriented(pw.outer, true)));
     for (std::size_t h = 0; h < pw.holes.size(); ++h) {
       if (auto why = simplicity_problem(pw.holes[h]))
         throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " hole " + std::to_string(h) + ": " + *why);
       piece.difference(to_cgal<Epeck>(oriented(pw.holes[h], true)));
     }
-    all.join(piece);
+    piece.polygons_with_holes(std::back_inserter(pieces));
   }
+  CGAL::Polygon_set_2<Epeck> all;
+  if (!pieces.empty()) all.join(pieces.begin(), pieces.end());
   std::vector<CGAL::Polygon_with_holes_2<Epeck>> out;
   all.polygons_with_holes(std::back_inserter(out));
   std::vector<PolygonWithHoles2> r;
