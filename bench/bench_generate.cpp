@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "cf/core/generate.hpp"
+#include "cf/io/bench2drive.hpp"
 #include "cf/io/native_scene.hpp"
+#include "cf/io/opendrive.hpp"
 
 namespace {
 
@@ -45,6 +47,45 @@ void BM_GenerateExampleScene(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
 }
 BENCHMARK(BM_GenerateExampleScene)->Unit(benchmark::kMicrosecond);
+
+// The same on the decision frames of a Bench2Drive-format clip converted with its OpenDRIVE town (the paper's
+// kind of data; tests/data/bench2drive, synthetic): the map crop (60 m) carries the sampled lane geometry, so
+// scene context, lane projections and boundary checks cost more than on the hand-made examples.
+std::vector<cf::scene::Scene> load_bench2drive() {
+  const std::string dir = std::string(CF_REPO_DIR) + "/tests/data/bench2drive/";
+  auto odr = cf::io::read_opendrive_file(dir + "Town99.xodr", cf::io::OpenDriveOptions{});
+  if (!odr) throw std::runtime_error("cannot read Town99.xodr");
+  cf::io::Bench2DriveConverter conv;
+  conv.add_map("Town99", cf::io::to_scene_map(odr.value(), cf::io::OpenDriveOptions{}));
+  std::vector<cf::scene::Scene> out;
+  conv.convert_clip(
+      dir + "Synthetic_Town99_Route7_Weather3",
+      [&](cf::scene::Scene&& s) {
+        out.push_back(std::move(s));
+        return true;
+      },
+      [](const cf::Diagnostic&) {});
+  if (out.empty()) throw std::runtime_error("the Bench2Drive clip gave no scene");
+  return out;
+}
+
+void BM_GenerateBench2DriveFrame(benchmark::State& state) {
+  static const auto scenes = load_bench2drive();
+  cf::core::GeneratorOptions o;
+  o.tool_version = "bench";
+  const cf::core::Generator gen(o);
+  std::size_t i = 0, tuples = 0;
+  for (auto _ : state) {
+    const auto st = gen.run(scenes[i++ % scenes.size()]);
+    tuples += st.tuples.size();
+    benchmark::DoNotOptimize(st);
+  }
+  state.counters["scenes_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["tuples_per_scene"] = static_cast<double>(tuples) / static_cast<double>(state.iterations());
+  state.counters["time_per_tuple"] =
+      benchmark::Counter(static_cast<double>(tuples), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_GenerateBench2DriveFrame)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
