@@ -26,8 +26,9 @@ std::vector<cf::scene::Scene> load_examples() {
   return out;
 }
 
-void BM_GenerateExampleScene(benchmark::State& state) {
-  static const auto scenes = load_examples();
+/// Generates the scenes round-robin; counters: scenes/s, tuples per scene, CPU time per tuple (planning,
+/// rule checks, JSON; the scene's share of cues, SceneContext and the fallback included), output bytes.
+void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>& scenes) {
   cf::core::GeneratorOptions o;
   o.tool_version = "bench";
   const cf::core::Generator gen(o);
@@ -40,11 +41,15 @@ void BM_GenerateExampleScene(benchmark::State& state) {
   }
   state.counters["scenes_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["tuples_per_scene"] = static_cast<double>(tuples) / static_cast<double>(state.iterations());
-  // The example scenes activate ~10 classes each (not the ~30 of issue 4), so compare per tuple: CPU time per
-  // tuple (planning, rule checks, JSON; the scene's share of cues, SceneContext and the fallback included).
   state.counters["time_per_tuple"] =
       benchmark::Counter(static_cast<double>(tuples), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
+}
+
+// The example scenes activate ~10 classes each (not the ~30 of issue 4): compare time_per_tuple.
+void BM_GenerateExampleScene(benchmark::State& state) {
+  static const auto scenes = load_examples();
+  run_generator(state, scenes);
 }
 BENCHMARK(BM_GenerateExampleScene)->Unit(benchmark::kMicrosecond);
 
@@ -71,19 +76,7 @@ std::vector<cf::scene::Scene> load_bench2drive() {
 
 void BM_GenerateBench2DriveFrame(benchmark::State& state) {
   static const auto scenes = load_bench2drive();
-  cf::core::GeneratorOptions o;
-  o.tool_version = "bench";
-  const cf::core::Generator gen(o);
-  std::size_t i = 0, tuples = 0;
-  for (auto _ : state) {
-    const auto st = gen.run(scenes[i++ % scenes.size()]);
-    tuples += st.tuples.size();
-    benchmark::DoNotOptimize(st);
-  }
-  state.counters["scenes_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["tuples_per_scene"] = static_cast<double>(tuples) / static_cast<double>(state.iterations());
-  state.counters["time_per_tuple"] =
-      benchmark::Counter(static_cast<double>(tuples), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  run_generator(state, scenes);
 }
 BENCHMARK(BM_GenerateBench2DriveFrame)->Unit(benchmark::kMicrosecond);
 
