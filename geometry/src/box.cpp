@@ -8,8 +8,14 @@
 
 namespace cf::geometry {
 
-Eigen::Vector2d OrientedBox::axis_x() const { return {std::cos(yaw_rad), std::sin(yaw_rad)}; }
-Eigen::Vector2d OrientedBox::axis_y() const { return {-std::sin(yaw_rad), std::cos(yaw_rad)}; }
+Eigen::Vector2d OrientedBox::axis_x() const {
+  const auto [c, s] = cos_sin(yaw_rad);
+  return {c, s};
+}
+Eigen::Vector2d OrientedBox::axis_y() const {
+  const auto [c, s] = cos_sin(yaw_rad);
+  return {-s, c};
+}
 
 std::array<Eigen::Vector2d, 4> OrientedBox::corners() const {
   const Eigen::Vector2d ex = axis_x() * half_length_m;
@@ -20,7 +26,8 @@ std::array<Eigen::Vector2d, 4> OrientedBox::corners() const {
 OrientedBox footprint_box(const Pose2& ref_pose, double length_m, double width_m, double ref_to_center_m) {
   OrientedBox b;
   b.yaw_rad = wrap_angle(ref_pose.yaw_rad);
-  b.center = ref_pose.position + ref_to_center_m * Eigen::Vector2d(std::cos(b.yaw_rad), std::sin(b.yaw_rad));
+  const auto [c, s] = cos_sin(b.yaw_rad);
+  b.center = ref_pose.position + ref_to_center_m * Eigen::Vector2d(c, s);
   b.half_length_m = 0.5 * length_m;
   b.half_width_m = 0.5 * width_m;
   return b;

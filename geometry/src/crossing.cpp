@@ -52,7 +52,13 @@ PolylineContact polyline_contact(const Rollout& ego, const Polyline2& line) {
     const detail::BoxFrame fr(s.box);
     for (std::size_t i = 0; i < nseg && res.min_distance_m > 0.0; ++i) {
       if (q.distance(seg_box[i]) > res.min_distance_m + kPruneSlack_m) continue;
-      res.min_distance_m = std::min(res.min_distance_m, detail::segment_box_distance(line[i], seg_b(i), fr));
+      // The segment in the box frame, exactly as segment_box_distance computes it; its local bounding box is a
+      // lower bound of the distance, so one farther than the minimum plus the slack cannot lower it.
+      const Eigen::Vector2d ra = line[i] - fr.center, rb = seg_b(i) - fr.center;
+      const Eigen::Vector2d la(ra.dot(fr.ax), ra.dot(fr.ay)), lb(rb.dot(fr.ax), rb.dot(fr.ay));
+      const double lim = res.min_distance_m + kPruneSlack_m;
+      if (detail::local_segment_bbox_rect_distance2(la, lb, fr.hl, fr.hw) > lim * lim) continue;
+      res.min_distance_m = std::min(res.min_distance_m, detail::local_segment_rect_distance(la, lb, fr.hl, fr.hw));
     }
   }
 

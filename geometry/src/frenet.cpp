@@ -2,6 +2,8 @@
 #include "cf/geometry/frenet.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <string>
 
@@ -24,6 +26,20 @@ FrenetFrame::FrenetFrame(Polyline2 line) : line_(std::move(line)) {
                           " coincide at " + detail::fmt_point(line_[i]));
     s_.push_back(s_.back() + len);
   }
+  seg_d_.reserve(line_.size() - 1);
+  seg_d2_.reserve(line_.size() - 1);
+  for (std::size_t i = 0; i + 1 < line_.size(); ++i) {
+    const Eigen::Vector2d d = line_[i + 1] - line_[i];
+    seg_d_.push_back(d);
+    seg_d2_.push_back(d.squaredNorm());
+  }
+  // heading_at(s) is atan2 of the segment holding s: the same value for every s when all segments agree.
+  constant_heading_ = true;
+  const double h0 = std::atan2(seg_d_[0].y(), seg_d_[0].x());
+  for (const auto& d : seg_d_) {
+    const double h = std::atan2(d.y(), d.x());
+    if (!(std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(h0))) constant_heading_ = false;
+  }
 }
 
 std::size_t FrenetFrame::segment_at(double s_m) const {
@@ -42,8 +58,8 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
   std::size_t bi = 0;
   double bt = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d d = line_[i + 1] - line_[i];
-    double t = (q - line_[i]).dot(d) / d.squaredNorm();
+    const Eigen::Vector2d& d = seg_d_[i];
+    double t = (q - line_[i]).dot(d) / seg_d2_[i];
     // The end segments extend beyond the polyline's ends.
     const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
     const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;

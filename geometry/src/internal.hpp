@@ -71,7 +71,7 @@ struct BoxFrame {
   double hl = 0.0, hw = 0.0;
   BoxFrame() = default;
   explicit BoxFrame(const OrientedBox& b) : center(b.center), hl(b.half_length_m), hw(b.half_width_m) {
-    const double c = std::cos(b.yaw_rad), s = std::sin(b.yaw_rad);  // as axis_x() = (c, s), axis_y() = (-s, c)
+    const auto [c, s] = cos_sin(b.yaw_rad);  // as axis_x() = (c, s), axis_y() = (-s, c)
     ax = Eigen::Vector2d(c, s);
     ay = Eigen::Vector2d(-s, c);
   }

@@ -188,6 +188,40 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
   const auto& es = ego.states;
   if (es.empty()) return 0;
   check_ego(ego, mask, f.substep_us, f.tracks.size(), "first_prefix_below");
+  bool finite = true;
+  double re = 0.0;  // bounding radius of every ego state (>= that of any prefix: a weaker, still valid bound)
+  for (const auto& st : es) {
+    const auto& b = st.box;
+    if (!b.center.allFinite() || !std::isfinite(b.yaw_rad) || !std::isfinite(b.half_length_m) ||
+        !std::isfinite(b.half_width_m))
+      finite = false;
+    re = std::max(re, detail::half_diagonal(b));
+  }
+  if (finite) {
+    // The clearance of the first n states is < threshold iff some (masked) track is at a distance below the
+    // threshold at some dense state k < n (the prefix minimum is the exact minimum of those distances), so
+    // the shortest such prefix is 1 + the first such k: scan the states in order. A pair whose lower bound
+    // (centre distance minus both bounding radii) clears the threshold by more than any rounding cannot be
+    // below it and is skipped.
+    constexpr double kPruneSlack_m = 1e-6;
+    for (std::size_t k = 0; k < es.size(); ++k) {
+      bool have_frame = false;
+      detail::BoxFrame ek;
+      for (std::size_t i = 0; i < f.tracks.size(); ++i) {
+        if (mask && (*mask)[i] == 0) continue;
+        const auto& boxes = f.tracks[i].boxes;
+        if (k >= boxes.size()) continue;
+        const double lb = (es[k].box.center - boxes[k].center).norm() - re - f.radius[i][k];
+        if (lb >= threshold_m + kPruneSlack_m) continue;
+        if (!have_frame) {
+          ek = detail::BoxFrame(es[k].box);
+          have_frame = true;
+        }
+        if (detail::distance(ek, f.frames[i][k]) < threshold_m) return k + 1;
+      }
+    }
+    return 0;
+  }
   std::vector<detail::BoxFrame> ef;
   ef.reserve(es.size());
   for (const auto& s : es) ef.emplace_back(s.box);

@@ -35,8 +35,39 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
   std::size_t best = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const auto& w = geo.agent_window_aabbs(dynamic ? geo.dynamic_agent(i) : geo.static_agent(i));
-    for (std::size_t j = 0; j < std::min(w.size(), ego_windows.size()); ++j)
-      lower[i] = std::min(lower[i], ego_windows[j].distance(w[j]));
+    // lower[i] = min_j of the window distances. The window with the smallest squared gap goes first; a window
+    // whose squared gap exceeds lower^2 (1 + 1e-10) has a distance (hypot, within an ulp) above the current
+    // minimum, so skipping it cannot change the minimum (a plain minimum: the order does not matter).
+    const std::size_t nw = std::min(w.size(), ego_windows.size());
+    auto gap2 = [&](std::size_t j) {
+      const Aabb &a = ego_windows[j], &o = w[j];
+      const double dx = std::max({0.0, o.min.x() - a.max.x(), a.min.x() - o.max.x()});
+      const double dy = std::max({0.0, o.min.y() - a.max.y(), a.min.y() - o.max.y()});
+      return dx * dx + dy * dy;
+    };
+    double li = lower[i];
+    if (nw > 0) {
+      std::size_t jm = 0;
+      double g_min = gap2(0);
+      for (std::size_t j = 1; j < nw; ++j) {
+        const double g = gap2(j);
+        if (g < g_min) {
+          g_min = g;
+          jm = j;
+        }
+      }
+      li = std::min(li, ego_windows[jm].distance(w[jm]));
+      double skip2 = li * li * (1.0 + 1e-10);
+      for (std::size_t j = 0; j < nw; ++j) {
+        if (j == jm || gap2(j) > skip2) continue;
+        const double d = ego_windows[j].distance(w[j]);
+        if (d < li) {
+          li = d;
+          skip2 = li * li * (1.0 + 1e-10);
+        }
+      }
+    }
+    lower[i] = li;
     if (lower[i] < lower[best]) best = i;
   }
   // upper = the minimum over the states of the exact distance to the best track. A plain minimum does not

@@ -69,7 +69,8 @@ inline BlockedDecision blocked_decide(const std::vector<std::pair<double, double
 
 /// Front-bumper midpoint of a box.
 inline Eigen::Vector2d front_point(const cf::geometry::OrientedBox& b) {
-  return b.center + b.half_length_m * Eigen::Vector2d(std::cos(b.yaw_rad), std::sin(b.yaw_rad));
+  const auto [c, s] = cf::geometry::cos_sin(b.yaw_rad);
+  return b.center + b.half_length_m * Eigen::Vector2d(c, s);
 }
 
 /// Bounding box of the whole rollout.

@@ -33,7 +33,8 @@ Aabb aabb_of(const std::vector<Eigen::Vector2d>& pts) {
 }
 
 Aabb aabb_of(const OrientedBox& box) {
-  const double c = std::abs(std::cos(box.yaw_rad)), s = std::abs(std::sin(box.yaw_rad));
+  const auto [cy, sy] = cf::geometry::cos_sin(box.yaw_rad);
+  const double c = std::abs(cy), s = std::abs(sy);
   const Eigen::Vector2d ext(c * box.half_length_m + s * box.half_width_m, s * box.half_length_m + c * box.half_width_m);
   Aabb a;
   a.min = box.center - ext;
@@ -140,8 +141,64 @@ bool SceneContext::lane_contains(std::size_t lane, const Eigen::Vector2d& q) con
   return inside;
 }
 
+void SceneContext::build_lane_grid() {
+  LaneGrid& g = lane_grid_;
+  g = LaneGrid{};
+  for (const auto& l : lanes_) {
+    if (!(l.box.min.x() <= l.box.max.x() && l.box.min.y() <= l.box.max.y())) continue;  // contains() never holds
+    g.box.expand(l.box.min);
+    g.box.expand(l.box.max);
+  }
+  if (lanes_.size() < 4 || !(g.box.min.x() <= g.box.max.x()) || !g.box.min.allFinite() || !g.box.max.allFinite())
+    return;  // few lanes or no finite extent: lanes_at scans every lane
+  const int side = static_cast<int>(std::clamp(std::ceil(2.0 * std::sqrt(static_cast<double>(lanes_.size()))), 1.0, 64.0));
+  const double wx = g.box.max.x() - g.box.min.x(), wy = g.box.max.y() - g.box.min.y();
+  if (!std::isfinite(wx) || !std::isfinite(wy)) return;
+  g.nx = wx > 0.0 ? side : 1;
+  g.ny = wy > 0.0 ? side : 1;
+  g.inv_wx = g.nx > 1 ? static_cast<double>(g.nx) / wx : 0.0;
+  g.inv_wy = g.ny > 1 ? static_cast<double>(g.ny) / wy : 0.0;
+  const std::size_t ncell = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+  std::vector<int> count(ncell + 1, 0);
+  for (int pass = 0; pass < 2; ++pass) {
+    for (std::size_t i = 0; i < lanes_.size(); ++i) {
+      const Aabb& b = lanes_[i].box;
+      if (!(b.min.x() <= b.max.x() && b.min.y() <= b.max.y())) continue;
+      const int i0 = ring_bucket(b.min.x(), g.box.min.x(), g.inv_wx, g.nx), i1 = ring_bucket(b.max.x(), g.box.min.x(), g.inv_wx, g.nx);
+      const int j0 = ring_bucket(b.min.y(), g.box.min.y(), g.inv_wy, g.ny), j1 = ring_bucket(b.max.y(), g.box.min.y(), g.inv_wy, g.ny);
+      for (int j = j0; j <= j1; ++j)
+        for (int k = i0; k <= i1; ++k) {
+          const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(k);
+          if (pass == 0) ++count[c + 1];
+          else g.lanes[static_cast<std::size_t>(g.start[c] + count[c]++)] = static_cast<int>(i);
+        }
+    }
+    if (pass == 0) {
+      g.start = count;
+      for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
+      g.lanes.assign(static_cast<std::size_t>(g.start.back()), 0);
+      std::fill(count.begin(), count.end(), 0);
+    }
+  }
+  g.enabled = true;
+}
+
 void SceneContext::lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& out) const {
   out.clear();
+  const LaneGrid& g = lane_grid_;
+  if (g.enabled) {
+    // A lane box containing q lies inside the union box, and its cell range (monotone bucketing) covers q's
+    // cell; the lanes of a cell are ascending, as the full scan would report them.
+    if (!g.box.contains(q)) return;
+    const std::size_t c =
+        static_cast<std::size_t>(ring_bucket(q.y(), g.box.min.y(), g.inv_wy, g.ny)) * static_cast<std::size_t>(g.nx) +
+        static_cast<std::size_t>(ring_bucket(q.x(), g.box.min.x(), g.inv_wx, g.nx));
+    for (int k = g.start[c]; k < g.start[c + 1]; ++k) {
+      const std::size_t i = static_cast<std::size_t>(g.lanes[static_cast<std::size_t>(k)]);
+      if (lanes_[i].box.contains(q) && lane_contains(i, q)) out.push_back(i);
+    }
+    return;
+  }
   for (std::size_t i = 0; i < lanes_.size(); ++i)
     if (lanes_[i].box.contains(q) && lane_contains(i, q)) out.push_back(i);
 }
@@ -154,7 +211,7 @@ std::optional<std::size_t> SceneContext::best_lane_at(const Eigen::Vector2d& q, 
   for (const std::size_t i : in) {
     const auto& lane = lanes_[i];
     if (!lane.frame) continue;
-    const double h = lane.frame->heading_at(lane.frame->project(q).s_m);
+    const double h = lane.frame->heading_at_projection(q);
     double diff = std::abs(wrap_angle(yaw_rad - h));
     if (lane.bidirectional) diff = std::min(diff, std::numbers::pi - diff);
     if (diff < best_diff) {  // strict: the lower index (= lower id) wins ties
@@ -282,6 +339,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       c.boundaries_.push_back(std::move(b));
     }
   }
+  c.build_lane_grid();
 
   // Stop lines.
   for (std::size_t si = 0; si < scene.map.stop_lines.size(); ++si) {
@@ -303,7 +361,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       g.lane_geo.push_back(*gi);
       const auto& lg = c.lanes_[*gi];
       if (oriented || !lg.frame) continue;
-      const double h = lg.frame->heading_at(lg.frame->project(0.5 * (g.a + g.b)).s_m);
+      const double h = lg.frame->heading_at_projection(0.5 * (g.a + g.b));
       const Eigen::Vector2d dir(std::cos(h), std::sin(h));
       if (dir.dot(g.approach_dir) < 0) g.approach_dir = -g.approach_dir;
       oriented = true;

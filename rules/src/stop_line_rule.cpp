@@ -51,7 +51,8 @@ class StopLineRule final : public Rule {
         d[k] = (sl.a - f).dot(sl.approach_dir);
         const double l = (f - sl.a).dot(u);
         lat[k] = l >= -box.half_width_m && l <= len + box.half_width_m;
-        aligned[k] = Eigen::Vector2d(std::cos(box.yaw_rad), std::sin(box.yaw_rad)).dot(sl.approach_dir) > 0;
+        const auto [c, s] = cf::geometry::cos_sin(box.yaw_rad);
+        aligned[k] = Eigen::Vector2d(c, s).dot(sl.approach_dir) > 0;
         bool inl = sl.lane_geo.empty();
         if (!inl) {
           for (const std::size_t li : detail::state_lanes(ctx, k, tmp))

@@ -71,7 +71,8 @@ class TtcRule final : public Rule {
     for (const auto& s : states) {
       if (s.t_us % geo.sample_us() != 0) continue;
       const OrientedBox& e = s.box;
-      const Eigen::Vector2d ex(std::cos(e.yaw_rad), std::sin(e.yaw_rad));
+      const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
+      const Eigen::Vector2d ex(ce, se);
       const Eigen::Vector2d ve = s.speed_mps * ex;
       const double re = std::hypot(e.half_length_m, e.half_width_m);
       const std::size_t k = detail::track_index(s.t_us, geo.substep_us());

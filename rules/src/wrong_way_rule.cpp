@@ -40,7 +40,7 @@ class WrongWayRule final : public Rule {
           wrong = false;
           break;
         }
-        const double h = lane.frame->heading_at(lane.frame->project(b.center).s_m);
+        const double h = lane.frame->heading_at_projection(b.center);
         if (!(std::abs(wrap_angle(dir - h)) > wc.min_heading_diff_rad)) {
           wrong = false;
           break;

@@ -2,10 +2,37 @@
 // Oriented rectangles (vehicle footprints, agent boxes).
 
 #include <array>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include "cf/base/pose.hpp"
 
 namespace cf::geometry {
+
+/// (std::cos(a), std::sin(a)), memoised per thread in a small direct-mapped table keyed on the exact bits of
+/// `a`: the values are bit for bit those of the two calls (a pure function, so the memo cannot change a
+/// result), but the many boxes of one rollout that every rule and the obstacle / drivable queries turn into
+/// axes only pay for the trigonometry once.
+inline std::pair<double, double> cos_sin(double a) {
+  struct Entry {
+    std::uint64_t key;
+    double c, s;
+  };
+  // Every entry starts as yaw +0.0 -> (1, 0), which is exactly (cos(0), sin(0)): no "empty" marker needed.
+  struct Table {
+    Entry e[256];
+    Table() {
+      for (auto& x : e) x = {0, 1.0, 0.0};
+    }
+  };
+  thread_local Table table;
+  const auto key = std::bit_cast<std::uint64_t>(a);
+  Entry& x = table.e[(key * 0x9E3779B97F4A7C15ull) >> 56];
+  if (x.key != key) x = {key, std::cos(a), std::sin(a)};
+  return {x.c, x.s};
+}
 
 /// An oriented rectangle: centre, heading (rad, CCW from +x) and half extents along / across the heading.
 struct OrientedBox {

@@ -26,6 +26,13 @@ class FrenetFrame {
   Eigen::Vector2d point_at(double s_m, double d_m = 0.0) const;
   /// Heading (rad) of the polyline at arc length s.
   double heading_at(double s_m) const;
+  /// True when every segment has the same heading (bit for bit): heading_at() then returns that value for
+  /// any s.
+  bool constant_heading() const { return constant_heading_; }
+  /// heading_at(project(q).s_m), without the projection when the heading is constant (identical result).
+  double heading_at_projection(const Eigen::Vector2d& q) const {
+    return constant_heading_ ? heading_at(0.0) : heading_at(project(q).s_m);
+  }
   /// Signed curvature (1/m) estimated at arc length s from neighbouring segments' headings.
   double curvature_at(double s_m) const;
 
@@ -33,6 +40,10 @@ class FrenetFrame {
   std::size_t segment_at(double s_m) const;
   Polyline2 line_;
   std::vector<double> s_;
+  // Per segment i: line_[i + 1] - line_[i] and its squared norm (the values project() would compute).
+  std::vector<Eigen::Vector2d> seg_d_;
+  std::vector<double> seg_d2_;
+  bool constant_heading_ = false;
 };
 
 }  // namespace cf::geometry

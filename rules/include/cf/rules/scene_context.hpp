@@ -153,6 +153,18 @@ class SceneContext {
   };
   std::vector<RingIndex> lane_rings_;
   bool lane_contains(std::size_t lane, const Eigen::Vector2d& q) const;
+  /// Uniform grid over the union of the lane boxes: per cell, the lanes (ascending) whose box meets the cell,
+  /// so that lanes_at only tests those (same result: a lane whose box contains q is listed in q's cell).
+  struct LaneGrid {
+    bool enabled = false;
+    Aabb box;  ///< union of the lane boxes
+    int nx = 1, ny = 1;
+    double inv_wx = 0.0, inv_wy = 0.0;
+    std::vector<int> start;  ///< CSR offsets, size nx * ny + 1
+    std::vector<int> lanes;
+  };
+  LaneGrid lane_grid_;
+  void build_lane_grid();
   std::vector<BoundaryGeo> boundaries_;
   std::vector<StopLineGeo> stop_lines_;
   std::vector<VruZone> vru_zones_;

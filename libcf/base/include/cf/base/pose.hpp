@@ -18,7 +18,10 @@ struct Pose2 {
 /// Wraps an angle to (-pi, pi].
 inline double wrap_angle(double a_rad) {
   constexpr double kPi = std::numbers::pi;
-  double r = std::fmod(a_rad + kPi, 2.0 * kPi);
+  // fmod(y, 2 pi) is exact and returns y itself for 0 < y < 2 pi: skip the costly call then (same value).
+  const double y = a_rad + kPi;
+  if (y > 0.0 && y < 2.0 * kPi) return y - kPi;
+  double r = std::fmod(y, 2.0 * kPi);
   if (r <= 0.0) r += 2.0 * kPi;
   return r - kPi;
 }
