@@ -139,7 +139,15 @@ void BM_CheckCandidateAllRules(benchmark::State& state) {
   const Scene scene = make_scene();
   const cf::rules::Thresholds th;
   const auto geo = cf::rules::SceneContext::build(scene, th);
-  const cf::rules::RuleEngine engine(cf::rules::builtin_rules(th), th);
+  // range(1) == 1: the eight rules of Algorithm 1 only (the benchmark), without route.consistency.
+  auto rules = cf::rules::builtin_rules(th);
+  if (state.range(1) == 1) {
+    std::vector<std::string> eight;
+    for (const auto& n : rules.names())
+      if (n != "route.consistency") eight.push_back(n);
+    rules = rules.select(eight).value();
+  }
+  const cf::rules::RuleEngine engine(std::move(rules), th);
   const bool change = state.range(0) == 1;
   const auto traj = make_candidate(change);
   cf::rules::CandidateIntent intent;
@@ -159,7 +167,13 @@ void BM_CheckCandidateAllRules(benchmark::State& state) {
   state.counters["executable"] = once.executable ? 1.0 : 0.0;
   state.SetLabel("fails: " + (failed.empty() ? std::string("none") : failed));
 }
-BENCHMARK(BM_CheckCandidateAllRules)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_CheckCandidateAllRules)
+    ->ArgNames({"lane_change", "paper_rules_only"})
+    ->Args({1, 0})
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 // Per-rule cost on the same candidate.
 void BM_SingleRule(benchmark::State& state) {

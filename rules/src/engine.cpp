@@ -18,15 +18,34 @@ const char* to_string(Verdict v) {
   return "not_applicable";
 }
 
+namespace {
+struct LanePool {
+  std::vector<std::vector<std::size_t>> lanes;
+  bool in_use = false;
+};
+thread_local LanePool t_lane_pool;
+}  // namespace
+
 StateLanes::StateLanes(const SceneContext& geo, const cf::geometry::Rollout& rollout)
-    : geo_(&geo), rollout_(&rollout), lanes_(rollout.states.size()), done_(rollout.states.size(), 0) {}
+    : geo_(&geo), rollout_(&rollout), lanes_(&own_), done_(rollout.states.size(), 0) {
+  if (!t_lane_pool.in_use) {
+    t_lane_pool.in_use = true;
+    pooled_ = true;
+    lanes_ = &t_lane_pool.lanes;
+  }
+  if (lanes_->size() < rollout.states.size()) lanes_->resize(rollout.states.size());
+}
+
+StateLanes::~StateLanes() {
+  if (pooled_) t_lane_pool.in_use = false;
+}
 
 const std::vector<std::size_t>& StateLanes::at(std::size_t k) const {
   if (!done_.at(k)) {
-    geo_->lanes_at(rollout_->states[k].box.center, lanes_[k]);
+    geo_->lanes_at(rollout_->states[k].box.center, (*lanes_)[k]);  // lanes_at clears the list first
     done_[k] = 1;
   }
-  return lanes_[k];
+  return (*lanes_)[k];
 }
 
 RuleEngine::RuleEngine(Registry registry, Thresholds thresholds)

@@ -55,6 +55,9 @@ struct CandidateIntent {
 class StateLanes {
  public:
   StateLanes(const SceneContext& geo, const cf::geometry::Rollout& rollout);
+  ~StateLanes();
+  StateLanes(const StateLanes&) = delete;
+  StateLanes& operator=(const StateLanes&) = delete;
   /// Exactly what geo.lanes_at(rollout.states[k].box.center) returns. The reference stays valid for the
   /// lifetime of this object.
   const std::vector<std::size_t>& at(std::size_t k) const;
@@ -62,7 +65,11 @@ class StateLanes {
  private:
   const SceneContext* geo_;
   const cf::geometry::Rollout* rollout_;
-  mutable std::vector<std::vector<std::size_t>> lanes_;
+  /// Per-state lane lists: a per-thread pool reused from candidate to candidate (their capacity is kept, so
+  /// a check allocates nothing here once warm), or own storage when the pool is already in use.
+  std::vector<std::vector<std::size_t>>* lanes_;
+  std::vector<std::vector<std::size_t>> own_;
+  bool pooled_ = false;
   mutable std::vector<char> done_;
 };
 
