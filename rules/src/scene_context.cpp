@@ -12,6 +12,39 @@
 
 namespace cf::rules {
 
+namespace {
+
+bool same_ring(const cf::Polygon2& a, const cf::Polygon2& b) { return a.vertices == b.vertices; }
+
+bool same_polygons(const std::vector<cf::PolygonWithHoles2>& a, const std::vector<cf::PolygonWithHoles2>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (!same_ring(a[i].outer, b[i].outer) || a[i].holes.size() != b[i].holes.size()) return false;
+    for (std::size_t h = 0; h < a[i].holes.size(); ++h)
+      if (!same_ring(a[i].holes[h], b[i].holes[h])) return false;
+  }
+  return true;
+}
+
+/// The drivable area of `polygons`, reused from the previous call on this thread when the polygons are equal
+/// vertex for vertex (DrivableArea is immutable after construction and a pure function of its input, so the
+/// reuse cannot change a result). A construction that throws leaves the memo as it was.
+std::shared_ptr<const cf::geometry::DrivableArea> shared_drivable(const std::vector<cf::PolygonWithHoles2>& polygons) {
+  struct Memo {
+    std::vector<cf::PolygonWithHoles2> key;
+    std::shared_ptr<const cf::geometry::DrivableArea> area;
+  };
+  thread_local Memo memo;
+  if (!memo.area || !same_polygons(memo.key, polygons)) {
+    auto area = std::make_shared<const cf::geometry::DrivableArea>(polygons);
+    memo.key = polygons;
+    memo.area = std::move(area);
+  }
+  return memo.area;
+}
+
+}  // namespace
+
 using cf::geometry::BoxTrack;
 using cf::geometry::OrientedBox;
 using cf::scene::AgentClass;
@@ -274,7 +307,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   c.dynamic_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(dyn_tracks), ro.substep_us);
   c.static_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(static_tracks), ro.substep_us);
 
-  if (!scene.map.drivable.empty()) c.drivable_ = std::make_unique<cf::geometry::DrivableArea>(scene.map.drivable);
+  if (!scene.map.drivable.empty()) c.drivable_ = shared_drivable(scene.map.drivable);
 
   // Lanes: Frenet frame + area polygon; forbidden boundaries.
   for (std::size_t li = 0; li < scene.map.lanes.size(); ++li) {

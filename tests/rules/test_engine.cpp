@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <numbers>
 
 #include <limits>
@@ -128,6 +130,45 @@ TEST(ResultJson, FixedKeysInfinityAsNull) {
             "\"evidence\":[]}");
   const auto j = nlohmann::json::parse(results_json({r, r}));
   EXPECT_EQ(j.size(), 2u);
+}
+
+}  // namespace
+}  // namespace cf::rules
+
+namespace cf::rules {
+namespace {
+
+// Consecutive frames of a log crop the same drivable polygons: SceneContext reuses the previous scene's
+// DrivableArea (same object) when the polygons are equal vertex for vertex, builds a new one otherwise, and
+// the checks give exactly what a context built from scratch gives.
+TEST(SceneContextDrivableReuse, SharedOnlyForIdenticalPolygonsAndResultsUnchanged) {
+  const auto c = test::load_case(std::filesystem::path(CF_TEST_DATA_DIR) / "rules/map.drivable_area/fail.json");
+  ASSERT_FALSE(c.scene.map.drivable.empty());
+  const SceneContext a = SceneContext::build(c.scene, c.thresholds);
+  const SceneContext b = SceneContext::build(c.scene, c.thresholds);
+  ASSERT_NE(a.drivable(), nullptr);
+  EXPECT_EQ(a.drivable(), b.drivable());
+
+  cf::scene::Scene moved = c.scene;
+  moved.map.drivable[0].outer.vertices[0].x() += 0.25;  // one vertex differs: a new area
+  const SceneContext m = SceneContext::build(moved, c.thresholds);
+  ASSERT_NE(m.drivable(), nullptr);
+  EXPECT_NE(m.drivable(), a.drivable());
+
+  // After the other scene, the original polygons get a fresh area again; every result equals the first run.
+  const SceneContext again = SceneContext::build(c.scene, c.thresholds);
+  EXPECT_NE(again.drivable(), a.drivable());
+  const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
+  const CheckReport r1 = engine.check(a, c.scene, c.trajectory, c.intent);
+  const CheckReport r2 = engine.check(again, c.scene, c.trajectory, c.intent);
+  EXPECT_EQ(results_json(r1.results), results_json(r2.results));
+  const CheckReport rm = engine.check(m, moved, c.trajectory, c.intent);
+  const auto da = std::find_if(r1.results.begin(), r1.results.end(), [](const RuleResult& r) { return r.rule == "map.drivable_area"; });
+  const auto dm = std::find_if(rm.results.begin(), rm.results.end(), [](const RuleResult& r) { return r.rule == "map.drivable_area"; });
+  ASSERT_TRUE(da != r1.results.end() && dm != rm.results.end());
+  EXPECT_EQ(da->verdict, Verdict::kFail);
+  // The moved vertex changes the area the footprint is measured against (not a stale reuse).
+  EXPECT_FALSE(a.drivable()->polygons()[0].outer.vertices == m.drivable()->polygons()[0].outer.vertices);
 }
 
 }  // namespace

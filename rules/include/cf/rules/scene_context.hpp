@@ -141,7 +141,9 @@ class SceneContext {
   std::unique_ptr<cf::geometry::ObstacleField> static_field_;
   std::vector<std::size_t> dynamic_agents_;
   std::vector<std::size_t> static_agents_;
-  std::unique_ptr<cf::geometry::DrivableArea> drivable_;
+  /// Shared with the previous scene of this thread when its drivable polygons are identical (consecutive
+  /// frames of one log crop the same polygons): the union and its index are built once.
+  std::shared_ptr<const cf::geometry::DrivableArea> drivable_;
   std::vector<LaneGeo> lanes_;
   /// Per lane area: its ring edges bucketed by y, so that the crossing-number test of lanes_at only visits
   /// the edges whose y-range can contain the query (the result is the same as point_in_ring's).
