@@ -1,5 +1,4 @@
 // `cfgen convert --bench2drive CLIP_DIR... -o DIR`: Bench2Drive clips -> native scenes, one per decision time.
-#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -10,7 +9,6 @@
 #include "cf/base/atomic_file.hpp"
 #include "cf/io/bench2drive.hpp"
 #include "cf/io/native_scene.hpp"
-#include "cf/io/opendrive.hpp"
 #include "bench2drive_inputs.hpp"
 #include "commands.hpp"
 
@@ -28,12 +26,8 @@ struct ConvertArgs {
 
 int run(const ConvertArgs& a) {
   const Bench2DriveArgs& b = a.b2d;
-  std::int64_t printed_warnings = 0;
   auto on_diag = [&](const cf::Diagnostic& d) {
-    if (d.severity == cf::Severity::kError || b.verbose) {
-      std::cerr << cf::format_diagnostic(d) << "\n";
-      if (d.severity != cf::Severity::kError) ++printed_warnings;
-    }
+    if (d.severity == cf::Severity::kError || b.verbose) std::cerr << cf::format_diagnostic(d) << "\n";
   };
   auto conv_ptr = make_bench2drive_converter(b);
   if (!conv_ptr) return 1;

@@ -299,13 +299,15 @@ int run_generate(const GenerateArgs& a) {
       queue.close();
     });
   }
+  // Stops the converter (closing the queue unblocks it) and waits for it; also on an exception from the workers.
   struct JoinConverter {
     SceneQueue& q;
     std::thread& t;
-    ~JoinConverter() {
+    void operator()() {
       q.close();
       if (t.joinable()) t.join();
     }
+    ~JoinConverter() { (*this)(); }
   } join_converter{queue, converter};
 
   ordered_parallel<WorkIn, WorkOut>(
@@ -359,8 +361,7 @@ int run_generate(const GenerateArgs& a) {
         progress.update(done, std::to_string(summary.tuples) + " tuples");
       },
       jobs);
-  queue.close();
-  if (converter.joinable()) converter.join();
+  join_converter();
   if (converter_error) std::rethrow_exception(converter_error);
   progress.finish();
 

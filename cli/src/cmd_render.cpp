@@ -28,8 +28,6 @@ struct RenderArgs {
   bool json = false;
 };
 
-bool write_output(const std::string& path, const render::Image& img) { return write_png_checked(path, img); }
-
 nlohmann::ordered_json overlay_counts(const std::vector<render::PathOverlay>& overlays) {
   nlohmann::ordered_json j = {{"executable", 0}, {"rejected", 0}, {"reference", 0}, {"fallback", 0}};
   for (const auto& o : overlays) {
@@ -77,7 +75,7 @@ int run_render(const RenderArgs& a) {
     }
     const auto overlays = it == by_scene.end() ? std::vector<render::PathOverlay>{} : tuple_overlays(it->second);
     const render::Image img = render::render_scene(*sc, overlays, opt);
-    if (!write_output(a.output, img)) return 1;
+    if (!write_png_checked(a.output, img)) return 1;
     std::cerr << "wrote " << a.output << "\n";
     if (a.json) {
       const render::WorldToPixel w2p = render::world_to_pixel(*sc, opt);
@@ -131,7 +129,7 @@ int run_render(const RenderArgs& a) {
   }
   const int cols = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(tiles.size()))));
   const render::Image sheet = render::contact_sheet(tiles, cols, a.size);
-  if (!write_output(a.output, sheet)) return 1;
+  if (!write_png_checked(a.output, sheet)) return 1;
   std::cerr << "wrote " << a.output << " (" << tiles.size() << " scenes)\n";
   if (a.json) {
     nlohmann::ordered_json j;

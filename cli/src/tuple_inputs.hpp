@@ -131,15 +131,10 @@ inline std::vector<render::PathOverlay> tuple_overlays(const std::vector<const c
   return out;
 }
 
-/// Encodes and writes a PNG atomically.
-inline void write_png(const std::string& path, const render::Image& img) {
-  write_file_atomic(path, render::encode_png(img));
-}
-
-/// Writes the PNG; false (with a diagnostic naming the file) when it cannot be written.
+/// Encodes and writes a PNG atomically; false (with a diagnostic naming the file) when it cannot be written.
 inline bool write_png_checked(const std::string& path, const render::Image& img) {
   try {
-    write_png(path, img);
+    write_file_atomic(path, render::encode_png(img));
   } catch (const std::exception& e) {
     std::cerr << path << ": error: cannot write the picture: " << e.what() << "\n";
     return false;

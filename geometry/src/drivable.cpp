@@ -1,5 +1,6 @@
 // Drivable area: CGAL union once per scene (cgal_polygon.cpp), then a uniform grid over the boundary segments
 // for per-pose queries (nearest boundary segment, crossing-number point location).
+#include "cf/geometry/buckets.hpp"
 #include "cf/geometry/drivable.hpp"
 
 #include <algorithm>
@@ -149,24 +150,13 @@ struct DrivableArea::Impl {
     origin = all.lo;
     nx = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_m)) + 1);
     ny = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_m)) + 1);
-    std::vector<int> count(static_cast<std::size_t>(nx) * ny + 1, 0);
-    for (int pass = 0; pass < 2; ++pass) {
-      for (std::size_t k = 0; k < segs.size(); ++k) {
-        const auto& s = segs[k];
-        for (int j = row(s.box.lo.y()); j <= row(s.box.hi.y()); ++j)
-          for (int i = col(s.box.lo.x()); i <= col(s.box.hi.x()); ++i) {
-            const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-            if (pass == 0) ++count[c + 1];
-            else cell_segs[cell_start[c] + count[c]++] = static_cast<int>(k);
-          }
-      }
-      if (pass == 0) {
-        cell_start.assign(count.begin(), count.end());
-        for (std::size_t c = 1; c < cell_start.size(); ++c) cell_start[c] += cell_start[c - 1];
-        cell_segs.assign(static_cast<std::size_t>(cell_start.back()), 0);
-        std::fill(count.begin(), count.end(), 0);
-      }
-    }
+    Buckets cells = build_buckets(segs.size(), static_cast<std::size_t>(nx) * ny, [&](std::size_t k, auto&& add) {
+      const auto& s = segs[k];
+      for (int j = row(s.box.lo.y()); j <= row(s.box.hi.y()); ++j)
+        for (int i = col(s.box.lo.x()); i <= col(s.box.hi.x()); ++i) add(static_cast<std::size_t>(j) * nx + i);
+    });
+    cell_start = std::move(cells.start);
+    cell_segs = std::move(cells.items);
   }
 
   /// Minimum of dist(query, segment) over all boundary segments, searching grid rings outwards from the

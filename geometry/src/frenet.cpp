@@ -115,4 +115,11 @@ double FrenetFrame::curvature_at(double s_m) const {
   return (1.0 - f) * vertex_k(i) + f * vertex_k(i + 1);
 }
 
+Polyline2 dedupe_polyline(const Polyline2& line) {
+  Polyline2 out;
+  for (const auto& p : line)
+    if (out.empty() || (p - out.back()).norm() > 1e-6) out.push_back(p);
+  return out;
+}
+
 }  // namespace cf::geometry

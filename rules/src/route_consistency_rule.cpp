@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "cf/geometry/error.hpp"
 #include "cf/geometry/frenet.hpp"
 #include "cf/rules/registry.hpp"
 #include "rule_util.hpp"
@@ -29,15 +30,13 @@ class RouteConsistencyRule final : public Rule {
   RuleResult check(const CheckContext& ctx) const override {
     const auto& rc = ctx.thresholds.route;
     RuleResult r = detail::make_result(name(), rc.max_heading_deviation_rad, "rad");
-    Polyline2 line;
-    for (const auto& p : ctx.scene.route.polyline)
-      if (line.empty() || (p - line.back()).norm() > 1e-6) line.push_back(p);
+    if (!ctx.geo.route_error().empty()) throw cf::geometry::GeometryError(ctx.geo.route_error());
     const auto& states = ctx.rollout.states;
-    if (line.size() < 2 || states.empty()) {
+    if (!ctx.geo.route_frame() || states.empty()) {
       r.detail = "scene has no route";
       return r;
     }
-    const cf::geometry::FrenetFrame route(line);
+    const cf::geometry::FrenetFrame& route = *ctx.geo.route_frame();  // built once per scene
     const double w = rc.direction_half_window_m;
     auto route_heading = [&](double s) {
       const Eigen::Vector2d chord = route.point_at(s + w) - route.point_at(s - w);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "cf/geometry/buckets.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
 #include "rule_util.hpp"
@@ -192,27 +193,17 @@ void SceneContext::build_lane_grid() {
   g.inv_wx = g.nx > 1 ? static_cast<double>(g.nx) / wx : 0.0;
   g.inv_wy = g.ny > 1 ? static_cast<double>(g.ny) / wy : 0.0;
   const std::size_t ncell = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
-  std::vector<int> count(ncell + 1, 0);
-  for (int pass = 0; pass < 2; ++pass) {
-    for (std::size_t i = 0; i < lanes_.size(); ++i) {
-      const Aabb& b = lanes_[i].box;
-      if (!(b.min.x() <= b.max.x() && b.min.y() <= b.max.y())) continue;
-      const int i0 = ring_bucket(b.min.x(), g.box.min.x(), g.inv_wx, g.nx), i1 = ring_bucket(b.max.x(), g.box.min.x(), g.inv_wx, g.nx);
-      const int j0 = ring_bucket(b.min.y(), g.box.min.y(), g.inv_wy, g.ny), j1 = ring_bucket(b.max.y(), g.box.min.y(), g.inv_wy, g.ny);
-      for (int j = j0; j <= j1; ++j)
-        for (int k = i0; k <= i1; ++k) {
-          const std::size_t c = static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(k);
-          if (pass == 0) ++count[c + 1];
-          else g.lanes[static_cast<std::size_t>(g.start[c] + count[c]++)] = static_cast<int>(i);
-        }
-    }
-    if (pass == 0) {
-      g.start = count;
-      for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
-      g.lanes.assign(static_cast<std::size_t>(g.start.back()), 0);
-      std::fill(count.begin(), count.end(), 0);
-    }
-  }
+  auto cells = cf::geometry::build_buckets(lanes_.size(), ncell, [&](std::size_t i, auto&& add) {
+    const Aabb& b = lanes_[i].box;
+    if (!(b.min.x() <= b.max.x() && b.min.y() <= b.max.y())) return;
+    const int i0 = ring_bucket(b.min.x(), g.box.min.x(), g.inv_wx, g.nx), i1 = ring_bucket(b.max.x(), g.box.min.x(), g.inv_wx, g.nx);
+    const int j0 = ring_bucket(b.min.y(), g.box.min.y(), g.inv_wy, g.ny), j1 = ring_bucket(b.max.y(), g.box.min.y(), g.inv_wy, g.ny);
+    for (int j = j0; j <= j1; ++j)
+      for (int k = i0; k <= i1; ++k)
+        add(static_cast<std::size_t>(j) * static_cast<std::size_t>(g.nx) + static_cast<std::size_t>(k));
+  });
+  g.start = std::move(cells.start);
+  g.lanes = std::move(cells.items);
   g.enabled = true;
 }
 
@@ -308,6 +299,13 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   c.static_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(static_tracks), ro.substep_us);
 
   if (!scene.map.drivable.empty()) c.drivable_ = shared_drivable(scene.map.drivable);
+  if (Polyline2 route = cf::geometry::dedupe_polyline(scene.route.polyline); route.size() >= 2) {
+    try {
+      c.route_frame_.emplace(std::move(route));
+    } catch (const cf::geometry::GeometryError& e) {
+      c.route_error_ = e.what();  // reported by the rules that need the route, as when they built it themselves
+    }
+  }
 
   // Lanes: Frenet frame + area polygon; forbidden boundaries.
   for (std::size_t li = 0; li < scene.map.lanes.size(); ++li) {
@@ -337,25 +335,15 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
         const double span = ix.y_max - ix.y_min;
         if (!(span > 0.0) || !std::isfinite(span)) ix.buckets = 1;
         ix.inv_h = ix.buckets > 1 ? static_cast<double>(ix.buckets) / span : 0.0;
-        std::vector<int> count(static_cast<std::size_t>(ix.buckets) + 1, 0);
-        for (int pass = 0; pass < 2; ++pass) {
-          for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t j = i == 0 ? n - 1 : i - 1;
-            const double lo = std::min(v[i].y(), v[j].y()), hi = std::max(v[i].y(), v[j].y());
-            if (!(lo <= hi)) continue;  // NaN vertex: its edge never toggles (comparisons with NaN are false)
-            for (int b = ring_bucket(lo, ix.y_min, ix.inv_h, ix.buckets); b <= ring_bucket(hi, ix.y_min, ix.inv_h, ix.buckets);
-                 ++b) {
-              if (pass == 0) ++count[static_cast<std::size_t>(b) + 1];
-              else ix.edges[static_cast<std::size_t>(ix.start[static_cast<std::size_t>(b)] + count[static_cast<std::size_t>(b)]++)] = static_cast<int>(i);
-            }
-          }
-          if (pass == 0) {
-            ix.start = count;
-            for (std::size_t b = 1; b < ix.start.size(); ++b) ix.start[b] += ix.start[b - 1];
-            ix.edges.assign(static_cast<std::size_t>(ix.start.back()), 0);
-            std::fill(count.begin(), count.end(), 0);
-          }
-        }
+        auto rows = cf::geometry::build_buckets(n, static_cast<std::size_t>(ix.buckets), [&](std::size_t i, auto&& add) {
+          const std::size_t j = i == 0 ? n - 1 : i - 1;
+          const double lo = std::min(v[i].y(), v[j].y()), hi = std::max(v[i].y(), v[j].y());
+          if (!(lo <= hi)) return;  // NaN vertex: its edge never toggles (comparisons with NaN are false)
+          for (int b = ring_bucket(lo, ix.y_min, ix.inv_h, ix.buckets); b <= ring_bucket(hi, ix.y_min, ix.inv_h, ix.buckets); ++b)
+            add(static_cast<std::size_t>(b));
+        });
+        ix.start = std::move(rows.start);
+        ix.edges = std::move(rows.items);
       }
       c.lane_rings_.push_back(std::move(ix));
     }

@@ -22,13 +22,7 @@ bool usable_polyline(const Polyline2& p) {
   return true;
 }
 
-/// Removes consecutive duplicates so FrenetFrame's precondition holds.
-Polyline2 dedupe(const Polyline2& in) {
-  Polyline2 out;
-  for (const auto& p : in)
-    if (out.empty() || (p - out.back()).norm() > 1e-6) out.push_back(p);
-  return out;
-}
+using geometry::dedupe_polyline;
 
 double lane_half_width(const scene::Lane& lane, const Eigen::Vector2d& q, double fallback) {
   if (lane.left.polyline.size() < 2 || lane.right.polyline.size() < 2) return fallback;
@@ -194,7 +188,7 @@ SceneCues compute_scene_cues(const Scene& scene, const CueOptions& opt) {
   // --- Ego lane: footprint centre projected on every usable centreline, heading-consistent.
   std::map<std::string, geometry::FrenetFrame> lane_frames;
   for (const auto& lane : scene.map.lanes) {
-    Polyline2 cl = dedupe(lane.centerline);
+    Polyline2 cl = dedupe_polyline(lane.centerline);
     if (cl.size() >= 2) lane_frames.emplace(lane.id, geometry::FrenetFrame(cl));
   }
   {
@@ -233,7 +227,7 @@ SceneCues compute_scene_cues(const Scene& scene, const CueOptions& opt) {
     double acc = 0.0;
     for (const auto& id : seq) {
       const Polyline2& cl = scene.map.find_lane(id)->centerline;
-      const Polyline2 d = dedupe(cl);
+      const Polyline2 d = dedupe_polyline(cl);
       PathLane pl{id, acc, acc};
       for (const auto& p : d) {
         if (!chain.empty()) {
@@ -254,7 +248,7 @@ SceneCues compute_scene_cues(const Scene& scene, const CueOptions& opt) {
     }
   }
   if (c.route_path_source.empty()) {
-    const Polyline2 rp = dedupe(scene.route.polyline);
+    const Polyline2 rp = dedupe_polyline(scene.route.polyline);
     if (rp.size() >= 2) {
       c.route_path = geometry::FrenetFrame(rp);
       c.route_path_source = "route_polyline";
@@ -327,7 +321,7 @@ SceneCues compute_scene_cues(const Scene& scene, const CueOptions& opt) {
   }
   if (c.turns.empty() && scene.route.polyline.size() >= 2) {
     // Route commands (arc length along the route polyline) when the lanes do not tell.
-    const Polyline2 rp = dedupe(scene.route.polyline);
+    const Polyline2 rp = dedupe_polyline(scene.route.polyline);
     if (rp.size() >= 2) {
       const geometry::FrenetFrame rf(rp);
       const double ego_route_s = rf.project(c.ego_pose.position).s_m;
@@ -444,7 +438,7 @@ SceneCues compute_scene_cues(const Scene& scene, const CueOptions& opt) {
           cur = pred.empty() ? std::string() : pred.front();
         }
       }
-      adj.path = dedupe(chain);
+      adj.path = dedupe_polyline(chain);
     }
     // Transition corridor: the neighbour lane band, longitudinally around the ego advancing at nominal speed.
     adj.corridor_free = true;

@@ -46,4 +46,7 @@ class FrenetFrame {
   bool constant_heading_ = false;
 };
 
+/// `line` without consecutive vertices closer than 1e-6 m (FrenetFrame's precondition).
+Polyline2 dedupe_polyline(const Polyline2& line);
+
 }  // namespace cf::geometry

@@ -115,6 +115,10 @@ class SceneContext {
 
   /// nullptr when the scene has no drivable polygons.
   const cf::geometry::DrivableArea* drivable() const { return drivable_.get(); }
+  /// Frenet frame of the scene's route polyline (consecutive duplicates removed); nullptr when the route has
+  /// fewer than two distinct points or a non-finite one (then `route_error()` says why).
+  const cf::geometry::FrenetFrame* route_frame() const { return route_frame_ ? &*route_frame_ : nullptr; }
+  const std::string& route_error() const { return route_error_; }
 
   const std::vector<LaneGeo>& lanes() const { return lanes_; }
   /// Index into lanes() of the lane with this id, or nullopt.
@@ -144,6 +148,8 @@ class SceneContext {
   /// Shared with the previous scene of this thread when its drivable polygons are identical (consecutive
   /// frames of one log crop the same polygons): the union and its index are built once.
   std::shared_ptr<const cf::geometry::DrivableArea> drivable_;
+  std::optional<cf::geometry::FrenetFrame> route_frame_;
+  std::string route_error_;
   std::vector<LaneGeo> lanes_;
   /// Per lane area: its ring edges bucketed by y, so that the crossing-number test of lanes_at only visits
   /// the edges whose y-range can contain the query (the result is the same as point_in_ring's).
