@@ -20,3 +20,7 @@ foreach(dir ${CF_TEST_DIRS})
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# examples/slurm scripts name a missing setting before calling cfgen or sbatch (plain bash, no Slurm).
+add_test(NAME slurm_scripts_missing_settings
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_scripts.sh ${PROJECT_SOURCE_DIR})

@@ -133,6 +133,61 @@ TEST(CmdGenerateBench2Drive, InputErrors) {
   EXPECT_FALSE(fs::exists(tmp("x.jsonl")));
 }
 
+// The map, routes and map-cache inputs of --bench2drive: bad files get their exact diagnostic and nothing is
+// written; the cache is written once, then read, and never changes the output (an unwritable cache is a
+// warning only).
+TEST(CmdGenerateBench2Drive, MapRoutesAndCacheInputs) {
+  const auto out = tmp("maps.jsonl");
+  auto write = [](const fs::path& p, const std::string& text) { std::ofstream(p, std::ios::binary) << text; };
+  const auto not_xml = tmp("hello.xodr"), not_odr = tmp("scenario.xodr"), bad_routes = tmp("routes.xml");
+  write(not_xml, "hello");
+  write(not_odr, "<OpenSCENARIO/>");
+  write(bad_routes, "<routes><route id=\"1\"");
+  fs::remove(out);
+  auto r1 = run_cfgen("generate --bench2drive " + kClip + " --map " + not_xml.string() + " -q -o " + out.string());
+  EXPECT_EQ(r1.exit_code, 1);
+  EXPECT_EQ(r1.err, not_xml.string() + ":1:6: XML parse error: No document element found\n");
+  auto r2 = run_cfgen("generate --bench2drive " + kClip + " --map " + not_odr.string() + " -q -o " + out.string());
+  EXPECT_EQ(r2.exit_code, 1);
+  EXPECT_EQ(r2.err, not_odr.string() + ":1:2: not an OpenDRIVE file: root element is <OpenSCENARIO>\n");
+  auto r3 = run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " --routes " + bad_routes.string() +
+                      " -q -o " + out.string());
+  EXPECT_EQ(r3.exit_code, 1);
+  EXPECT_EQ(r3.err, bad_routes.string() + ":1: invalid XML: Error parsing start element tag\n");
+  EXPECT_FALSE(fs::exists(out));
+
+  // Reference without a cache, then a cold and a warm cache: the same bytes.
+  const auto plain = tmp("maps_plain.jsonl"), cold = tmp("maps_cold.jsonl"), warm = tmp("maps_warm.jsonl");
+  const auto cache = tmp("map_cache");
+  fs::remove_all(cache);
+  ASSERT_EQ(run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " -q -o " + plain.string()).exit_code, 0);
+  ASSERT_EQ(run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " --map-cache " + cache.string() +
+                      " -q -o " + cold.string())
+                .exit_code,
+            0);
+  std::vector<fs::path> entries;
+  for (const auto& e : fs::directory_iterator(cache)) entries.push_back(e.path());
+  ASSERT_EQ(entries.size(), 1u);
+  EXPECT_EQ(entries[0].extension(), ".cfmap");
+  const auto written = fs::last_write_time(entries[0]);
+  ASSERT_EQ(run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " --map-cache " + cache.string() +
+                      " -q -o " + warm.string())
+                .exit_code,
+            0);
+  EXPECT_EQ(fs::last_write_time(entries[0]), written);  // read, not rewritten
+  EXPECT_TRUE(slurp(cold) == slurp(plain));
+  EXPECT_TRUE(slurp(warm) == slurp(plain));
+
+  const auto file_not_dir = tmp("cache_is_a_file");
+  write(file_not_dir, "x");
+  const auto w = tmp("maps_nocache.jsonl");
+  auto r4 = run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " --map-cache " + file_not_dir.string() +
+                      " -q -o " + w.string());
+  EXPECT_EQ(r4.exit_code, 0) << r4.err;
+  EXPECT_EQ(r4.err, (file_not_dir / entries[0].filename()).string() + ": warning: cannot write the map cache\n");
+  EXPECT_TRUE(slurp(w) == slurp(plain));
+}
+
 #ifdef CF_TEST_HAVE_EXPORT
 namespace {
 /// Every data file of an export directory (manifests excluded: they fingerprint different inputs).
