@@ -1,6 +1,7 @@
 // End-to-end generator throughput: parsed scenes -> serialised tuples (cues, activation, candidates, rule
-// checks, fallback, JSON), on the bundled example scenes. They activate ~9.5 tuples per scene (not the ~30 of
-// issue 4), so time_per_tuple is the figure to compare with the per-candidate goal. One core (the Generator is
+// checks, fallback, JSON). Two workloads per scene set: the cue-activated classes (~10-13 tuples per scene)
+// and every class forced (`GeneratorOptions::all_classes`, `generate --all-classes`: 31 tuples per scene),
+// which is issue 4's "about 30 candidates" goal of 300 scenes/s per core. One core (the Generator is
 // single-threaded per scene; `cfgen generate --jobs N` scales across scenes).
 #include <benchmark/benchmark.h>
 
@@ -28,9 +29,10 @@ std::vector<cf::scene::Scene> load_examples() {
 
 /// Generates the scenes round-robin; counters: scenes/s, tuples per scene, CPU time per tuple (planning,
 /// rule checks, JSON; the scene's share of cues, SceneContext and the fallback included), output bytes.
-void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>& scenes) {
+void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>& scenes, bool all_classes) {
   cf::core::GeneratorOptions o;
   o.tool_version = "bench";
+  o.all_classes = all_classes;
   const cf::core::Generator gen(o);
   std::size_t i = 0, tuples = 0, bytes = 0;
   for (auto _ : state) {
@@ -46,12 +48,17 @@ void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>&
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes));
 }
 
-// The example scenes activate ~10 classes each (not the ~30 of issue 4): compare time_per_tuple.
+// The example scenes activate ~10 classes each; with all classes forced, 31 tuples each.
 void BM_GenerateExampleScene(benchmark::State& state) {
   static const auto scenes = load_examples();
-  run_generator(state, scenes);
+  run_generator(state, scenes, false);
 }
 BENCHMARK(BM_GenerateExampleScene)->Unit(benchmark::kMicrosecond);
+void BM_GenerateExampleSceneAllClasses(benchmark::State& state) {
+  static const auto scenes = load_examples();
+  run_generator(state, scenes, true);
+}
+BENCHMARK(BM_GenerateExampleSceneAllClasses)->Unit(benchmark::kMicrosecond);
 
 // The same on the decision frames of a Bench2Drive-format clip converted with its OpenDRIVE town (the paper's
 // kind of data; tests/data/bench2drive, synthetic): the map crop (60 m) carries the sampled lane geometry, so
@@ -76,9 +83,14 @@ std::vector<cf::scene::Scene> load_bench2drive() {
 
 void BM_GenerateBench2DriveFrame(benchmark::State& state) {
   static const auto scenes = load_bench2drive();
-  run_generator(state, scenes);
+  run_generator(state, scenes, false);
 }
 BENCHMARK(BM_GenerateBench2DriveFrame)->Unit(benchmark::kMicrosecond);
+void BM_GenerateBench2DriveFrameAllClasses(benchmark::State& state) {
+  static const auto scenes = load_bench2drive();
+  run_generator(state, scenes, true);
+}
+BENCHMARK(BM_GenerateBench2DriveFrameAllClasses)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

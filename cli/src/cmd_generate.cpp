@@ -44,6 +44,7 @@ struct GenerateArgs {
   std::string thresholds;
   std::vector<std::string> classes;
   bool no_reference = false;
+  bool all_classes = false;
   bool skip_invalid = false;
   bool quiet = false;
   bool json = false;
@@ -117,7 +118,9 @@ std::string summary_text(const core::GenerateSummary& s, const std::string& outp
   for (const auto& [reason, n] : s.skipped_by_reason) os << "  skipped (" << reason << "): " << n << "\n";
   if (s.scenes_other_shards) os << "  left to other shards: " << s.scenes_other_shards << "\n";
   os << "tuples: " << s.tuples << " (" << s.reference_tuples << " reference, " << (s.tuples - s.reference_tuples)
-     << " counterfactual), executable " << s.executable << " ("
+     << " counterfactual";
+  if (s.forced_tuples) os << ", " << s.forced_tuples << " of them forced by --all-classes";
+  os << "), executable " << s.executable << " ("
      << rules::format_number(std::round(1000.0 * s.executable_ratio()) / 10.0) << "%)\n";
   if (s.fallback_failed_scenes)
     os << "warning: the fallback failed its own checks in " << s.fallback_failed_scenes << " scene(s)\n";
@@ -142,6 +145,7 @@ int run_generate(const GenerateArgs& a) {
   core::GeneratorOptions opt;
   opt.tool_version = std::string("cfgen ") + CF_VERSION;
   opt.include_reference = !a.no_reference;
+  opt.all_classes = a.all_classes;
   if (!a.thresholds.empty()) {
     auto t = rules::load_thresholds_file(a.thresholds);
     if (!t) {
@@ -419,6 +423,10 @@ void add_generate_command(CLI::App& app, int& exit_code) {
   sub->add_option("--classes", args->classes, "Only these counterfactual classes (ids or numbers 1-30, see `cfgen library`)")
       ->delimiter(',');
   sub->add_flag("--no-reference", args->no_reference, "Do not emit the expert (reference) tuple");
+  sub->add_flag("--all-classes", args->all_classes,
+                "Instantiate every class (or every --classes class) in every scene, whatever its cues: dense "
+                "counterfactuals, mostly rejected; a class the cues would not activate records \"forced: inactive: "
+                "<why>\" as its activation");
   sub->add_flag("--skip-invalid", args->skip_invalid,
                 "Skip invalid scene files / bad log frames (reported and counted) instead of failing without output");
   sub->add_option("--summary-json", args->summary_json, "Also write the summary as JSON to this file");

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "cf/geometry/polygon.hpp"
@@ -27,66 +28,199 @@ double side_of(const Polyline2& line, const Eigen::Vector2d& q) {
   return sign == 0.0 ? 0.0 : sign * best;
 }
 
+namespace {
+
+/// Segments per run of IndexedPolyline::chunk_.
+constexpr std::size_t kChunk = 8;
+/// Slack (m) on every pruning bound, far above the rounding of the bounds themselves: a pruned segment is
+/// farther than the current minimum by more than this, so pruning never changes a minimum.
+constexpr double kPruneSlack_m = 1e-6;
+/// An interval between dense states is not refined when every leaf hull of its refinement provably stays
+/// farther than this from the line (see polyline_contact).
+constexpr double kSweepSkip_m = 1e-3;
+
+using Box = IndexedPolyline::Box;
+
+Box box_of(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return Box{std::min(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.x(), b.x()), std::max(a.y(), b.y())};
+}
+void grow(Box& into, const Box& b) {
+  into.lox = std::min(into.lox, b.lox);
+  into.loy = std::min(into.loy, b.loy);
+  into.hix = std::max(into.hix, b.hix);
+  into.hiy = std::max(into.hiy, b.hiy);
+}
+/// Exactly detail::Aabb::overlaps / distance2 against the box (same expressions).
+bool overlaps(const detail::Aabb& q, const Box& b) {
+  return q.lo.x() <= b.hix && b.lox <= q.hi.x() && q.lo.y() <= b.hiy && b.loy <= q.hi.y();
+}
+double distance2(const detail::Aabb& q, const Box& b) {
+  const double dx = std::max(0.0, std::max(b.lox - q.hi.x(), q.lo.x() - b.hix));
+  const double dy = std::max(0.0, std::max(b.loy - q.hi.y(), q.lo.y() - b.hiy));
+  return dx * dx + dy * dy;
+}
+double distance2(const Eigen::Vector2d& p, const Box& b) {
+  const double dx = std::max(0.0, std::max(b.lox - p.x(), p.x() - b.hix));
+  const double dy = std::max(0.0, std::max(b.loy - p.y(), p.y() - b.hiy));
+  return dx * dx + dy * dy;
+}
+double squared_limit(double d) {
+  const double l = d + kPruneSlack_m;
+  return l * l;
+}
+
+}  // namespace
+
+IndexedPolyline::IndexedPolyline(Polyline2 line) : line_(std::move(line)) {
+  const std::size_t n = line_.size();
+  if (n == 0) return;
+  const std::size_t nseg = n == 1 ? 1 : n - 1;
+  seg_.reserve(nseg);
+  for (std::size_t i = 0; i < nseg; ++i) seg_.push_back(box_of(line_[i], n == 1 ? line_[0] : line_[i + 1]));
+  all_ = seg_.front();
+  for (std::size_t c = 0; c < nseg; c += kChunk) {
+    Box b = seg_[c];
+    for (std::size_t i = c + 1; i < std::min(nseg, c + kChunk); ++i) grow(b, seg_[i]);
+    chunk_.push_back(b);
+    grow(all_, b);
+  }
+}
+
+double IndexedPolyline::side_of(const Eigen::Vector2d& q) const {
+  if (line_.size() < 2) return 0.0;
+  const std::size_t nseg = seg_.size();
+  // Upper bound: the nearest non-degenerate segment of the chunk whose box is nearest.
+  std::size_t c_near = 0;
+  double c_d2 = std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < chunk_.size(); ++c) {
+    const double d2 = distance2(q, chunk_[c]);
+    if (d2 < c_d2) c_d2 = d2, c_near = c;
+  }
+  double ub = std::numeric_limits<double>::infinity();
+  for (std::size_t i = c_near * kChunk; i < std::min(nseg, (c_near + 1) * kChunk); ++i)
+    if ((line_[i + 1] - line_[i]).squaredNorm() != 0.0) ub = std::min(ub, point_segment_distance(q, line_[i], line_[i + 1]));
+  const double lim2 = squared_limit(ub);
+  // Then exactly side_of's scan (index order, first strict minimum) over the segments that can reach it.
+  double best = std::numeric_limits<double>::infinity();
+  double sign = 0.0;
+  for (std::size_t c = 0; c < chunk_.size(); ++c) {
+    if (distance2(q, chunk_[c]) > lim2) continue;
+    for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i) {
+      const Eigen::Vector2d d = line_[i + 1] - line_[i];
+      if (d.squaredNorm() == 0.0 || distance2(q, seg_[i]) > lim2) continue;
+      const double dist = point_segment_distance(q, line_[i], line_[i + 1]);
+      if (dist < best) {
+        best = dist;
+        const double cr = detail::cross2(d, q - line_[i]);
+        sign = (cr > 0.0) - (cr < 0.0);
+      }
+    }
+  }
+  return sign == 0.0 ? 0.0 : sign * best;
+}
+
 PolylineContact polyline_contact(const Rollout& ego, const Polyline2& line) {
+  return polyline_contact(ego, IndexedPolyline(line));
+}
+
+PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line, double within_m) {
   PolylineContact res;
   const auto& es = ego.states;
-  if (es.empty() || line.empty()) return res;
-  const std::size_t nseg = line.size() == 1 ? 1 : line.size() - 1;
-  auto seg_b = [&](std::size_t i) -> const Eigen::Vector2d& { return line.size() == 1 ? line[0] : line[i + 1]; };
-  detail::Aabb line_box;
-  for (const auto& p : line) line_box.add(p);
+  const Polyline2& pts = line.line_;
+  if (es.empty() || pts.empty()) return res;
+  const std::size_t nseg = line.seg_.size();
+  auto seg_a = [&](std::size_t i) -> const Eigen::Vector2d& { return pts[i]; };
+  auto seg_b = [&](std::size_t i) -> const Eigen::Vector2d& { return pts.size() == 1 ? pts[0] : pts[i + 1]; };
 
-  // Segment bounding boxes: a segment whose box is farther from the state's bounding disk than the minimum
-  // found so far (plus a slack far above rounding) cannot lower it, so it is skipped; the minimum is exact.
-  constexpr double kPruneSlack_m = 1e-6;
-  std::vector<detail::Aabb> seg_box(nseg);
-  for (std::size_t i = 0; i < nseg; ++i) {
-    seg_box[i].add(line[i]);
-    seg_box[i].add(seg_b(i));
-  }
-  for (const auto& s : es) {
-    detail::Aabb q;
-    const double r = detail::half_diagonal(s.box);
-    q.add_disk(s.box.center, r);
-    if (q.distance(line_box) >= res.min_distance_m) continue;
-    const detail::BoxFrame fr(s.box);
-    for (std::size_t i = 0; i < nseg && res.min_distance_m > 0.0; ++i) {
-      if (q.distance(seg_box[i]) > res.min_distance_m + kPruneSlack_m) continue;
-      // The segment in the box frame, exactly as segment_box_distance computes it; its local bounding box is a
-      // lower bound of the distance, so one farther than the minimum plus the slack cannot lower it.
-      const Eigen::Vector2d ra = line[i] - fr.center, rb = seg_b(i) - fr.center;
-      const Eigen::Vector2d la(ra.dot(fr.ax), ra.dot(fr.ay)), lb(rb.dot(fr.ax), rb.dot(fr.ay));
-      const double lim = res.min_distance_m + kPruneSlack_m;
-      if (detail::local_segment_bbox_rect_distance2(la, lb, fr.hl, fr.hw) > lim * lim) continue;
-      res.min_distance_m = std::min(res.min_distance_m, detail::local_segment_rect_distance(la, lb, fr.hl, fr.hw));
+  // Exact distance of one dense footprint from the line: the minimum over segments of the box-frame
+  // segment-rectangle distance, exactly as distance(box, line) computes it. `warm` (the previous state's
+  // nearest segment) gives the first bound; segments and runs whose boxes are farther are skipped.
+  std::size_t warm = 0;
+  auto state_distance = [&](const OrientedBox& box) {
+    const detail::BoxFrame fr(box);
+    detail::Aabb bb;
+    for (const auto& c : fr.corners()) bb.add(c);
+    auto local = [&](std::size_t i, Eigen::Vector2d& la, Eigen::Vector2d& lb) {
+      const Eigen::Vector2d ra = seg_a(i) - fr.center, rb = seg_b(i) - fr.center;
+      la = Eigen::Vector2d(ra.dot(fr.ax), ra.dot(fr.ay));
+      lb = Eigen::Vector2d(rb.dot(fr.ax), rb.dot(fr.ay));
+    };
+    Eigen::Vector2d la, lb;
+    local(warm, la, lb);
+    double best2 = detail::local_segment_rect_distance2(la, lb, fr.hl, fr.hw);
+    std::size_t best_i = warm;
+    double lim2 = squared_limit(std::sqrt(best2));
+    for (std::size_t c = 0; c < line.chunk_.size() && best2 > 0.0; ++c) {
+      if (distance2(bb, line.chunk_[c]) > lim2) continue;
+      for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i) {
+        if (i == warm || distance2(bb, line.seg_[i]) > lim2) continue;
+        local(i, la, lb);
+        if (detail::local_segment_bbox_rect_distance2(la, lb, fr.hl, fr.hw) > lim2) continue;
+        const double d2 = detail::local_segment_rect_distance2(la, lb, fr.hl, fr.hw);
+        if (d2 < best2) {
+          best2 = d2, best_i = i;
+          if (best2 == 0.0) break;
+          lim2 = squared_limit(std::sqrt(best2));
+        }
+      }
     }
-  }
+    warm = best_i;
+    return std::sqrt(best2);
+  };
 
-  if (detail::segment_box_distance(line[0], seg_b(0), es[0].box) == 0.0 || distance(es[0].box, line) == 0.0) {
-    res.first_contact_us = es[0].t_us;
-  } else {
-    std::vector<std::size_t> near;  // segments whose box meets the interval's box (the only ones tested)
-    for (std::size_t k = 0; k + 1 < es.size() && !res.first_contact_us; ++k) {
-      const OrientedBox &e0 = es[k].box, &e1 = es[k + 1].box;
-      detail::Aabb ia;
-      ia.add_disk(e0.center, detail::half_diagonal(e0));
-      ia.add_disk(e1.center, detail::half_diagonal(e1));
-      if (!ia.overlaps(line_box)) continue;
-      near.clear();
-      for (std::size_t i = 0; i < nseg; ++i)
-        if (ia.overlaps(seg_box[i])) near.push_back(i);
-      if (near.empty()) continue;  // may_hit would be false on the whole interval: no contact in it
-      auto may_hit = [&](double f0, double f1) {
-        const auto h = detail::swept_hull(detail::lerp_box(e0, e1, f0), detail::lerp_box(e0, e1, f1));
-        for (const std::size_t i : near)
-          if (detail::may_intersect(h, line[i], seg_b(i))) return true;
-        return false;
-      };
-      res.first_contact_us = detail::refine_contact(es[k].t_us, es[k + 1].t_us, may_hit);
+  // One pass over the dense states: each state's distance (the minimum, the first state within `within_m`),
+  // then the swept test of the interval ending at it, until the first contact.
+  //
+  // The swept test refines an interval down to kRefine_us leaves and reports the first leaf whose swept hull
+  // may meet a segment. It is skipped when no leaf hull can: every point of the box moves by at most
+  // D = |dc| + r |dyaw| + |dhl| + |dhw| over the interval (r the larger half-diagonal), linearly in time, so
+  // every intermediate box is at least (d0 + d1 - D) / 2 from the line; a leaf hull lies within lambda * D
+  // (lambda = leaf / interval) of its first box, inflated by at most the interval's sagitta. When that bound
+  // exceeds kSweepSkip_m the separating-axis test rejects every leaf, so skipping changes nothing.
+  std::vector<std::size_t> near;  // segments whose box meets the interval's box (the only ones tested)
+  double prev_d = 0.0;
+  for (std::size_t k = 0; k < es.size(); ++k) {
+    const double d = state_distance(es[k].box);
+    res.min_distance_m = std::min(res.min_distance_m, d);
+    if (!res.first_within_us && d <= within_m) res.first_within_us = es[k].t_us;
+    if (k == 0) {
+      if (d == 0.0) res.first_contact_us = es[0].t_us;
+    } else if (!res.first_contact_us) {
+      const OrientedBox &e0 = es[k - 1].box, &e1 = es[k].box;
+      const double r = std::max(detail::half_diagonal(e0), detail::half_diagonal(e1));
+      const double dyaw = std::abs(wrap_angle(e1.yaw_rad - e0.yaw_rad));
+      const double move = (e1.center - e0.center).norm() + r * dyaw + std::abs(e1.half_length_m - e0.half_length_m) +
+                          std::abs(e1.half_width_m - e0.half_width_m);
+      const double span = static_cast<double>(es[k].t_us - es[k - 1].t_us);
+      const double leaf = span > 0.0 ? std::min(1.0, static_cast<double>(tolerance::kRefine_us) / span) : 1.0;
+      const double bound = 0.5 * (prev_d + d - move) - leaf * move - r * (1.0 - std::cos(0.5 * dyaw));
+      if (!(bound > kSweepSkip_m)) {
+        detail::Aabb ia;
+        ia.add_disk(e0.center, detail::half_diagonal(e0));
+        ia.add_disk(e1.center, detail::half_diagonal(e1));
+        if (overlaps(ia, line.all_)) {
+          near.clear();
+          for (std::size_t c = 0; c < line.chunk_.size(); ++c) {
+            if (!overlaps(ia, line.chunk_[c])) continue;
+            for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i)
+              if (overlaps(ia, line.seg_[i])) near.push_back(i);
+          }
+          if (!near.empty()) {  // else may_hit would be false on the whole interval: no contact in it
+            auto may_hit = [&](double f0, double f1) {
+              const auto h = detail::swept_hull(detail::lerp_box(e0, e1, f0), detail::lerp_box(e0, e1, f1));
+              for (const std::size_t i : near)
+                if (detail::may_intersect(h, seg_a(i), seg_b(i))) return true;
+              return false;
+            };
+            res.first_contact_us = detail::refine_contact(es[k - 1].t_us, es[k].t_us, may_hit);
+          }
+        }
+      }
     }
+    prev_d = d;
   }
-  res.start_left = side_of(line, es.front().box.center) > 0.0;
-  res.centre_crossed = (side_of(line, es.back().box.center) > 0.0) != res.start_left;
+  res.start_left = line.side_of(es.front().box.center) > 0.0;
+  res.centre_crossed = (line.side_of(es.back().box.center) > 0.0) != res.start_left;
   return res;
 }
 

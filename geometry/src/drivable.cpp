@@ -23,11 +23,42 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Sample spacing (m) of the box points whose distance from the area defines a negative clearance.
 constexpr double kSampleStep_m = 0.1;
+/// Slack (m) of the per-cell candidate lists and of the pruning bounds over them, far above rounding.
+constexpr double kCandSlack_m = 1e-9;
 
 struct Segment {
   Eigen::Vector2d a, b;
   detail::Aabb box;
 };
+
+/// Per-thread "visited in this query" marks for the segments of one area: a query starts a new generation,
+/// so nothing is cleared between queries (the marks are reset only when the generation counter wraps).
+class SeenStamps {
+ public:
+  void begin(std::size_t n) {
+    if (stamp_.size() < n) stamp_.resize(n, 0);
+    if (++gen_ == 0) {
+      std::fill(stamp_.begin(), stamp_.end(), 0u);
+      gen_ = 1;
+    }
+  }
+  /// True the first time segment i is seen in this query.
+  bool first_visit(std::size_t i) {
+    if (stamp_[i] == gen_) return false;
+    stamp_[i] = gen_;
+    return true;
+  }
+
+ private:
+  std::vector<std::uint32_t> stamp_;
+  std::uint32_t gen_ = 0;
+};
+
+SeenStamps& seen_stamps(std::size_t n) {
+  thread_local SeenStamps s;
+  s.begin(n);
+  return s;
+}
 }  // namespace
 
 struct DrivableArea::Impl {
@@ -97,14 +128,16 @@ struct DrivableArea::Impl {
             return d;
           });
         }
+        // The slack keeps every segment that can be nearest despite the rounding of ub and of the distances.
+        const double lim = ub + kCandSlack_m;
         found.clear();
-        const int k = static_cast<int>(std::ceil(ub / cell_m));
+        const int k = static_cast<int>(std::ceil(lim / cell_m));
         for (int jj = std::max(0, j - k); jj <= std::min(ny - 1, j + k); ++jj)
           for (int ii = std::max(0, i - k); ii <= std::min(nx - 1, i + k); ++ii) {
             const std::size_t cc = static_cast<std::size_t>(jj) * nx + ii;
             for (int q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
               const int si = cell_segs[static_cast<std::size_t>(q)];
-              if (rect_segment_distance(r, segs[static_cast<std::size_t>(si)]) <= ub) found.push_back(si);
+              if (rect_segment_distance(r, segs[static_cast<std::size_t>(si)]) <= lim) found.push_back(si);
             }
           }
         std::sort(found.begin(), found.end());
@@ -194,10 +227,87 @@ struct DrivableArea::Impl {
     }
   }
 
+  /// Distance from p to the nearest boundary segment. Inside the grid: the minimum over the candidates of
+  /// p's cell (they include every segment that can be nearest to a point of the cell); outside it: the
+  /// ring search. Either way the minimum of point_segment_distance over a set holding the nearest segment.
   double point_boundary_distance(const Eigen::Vector2d& p) const {
+    const double fx = (p.x() - origin.x()) / cell_m, fy = (p.y() - origin.y()) / cell_m;
+    if (fx >= 0.0 && fy >= 0.0 && fx < nx && fy < ny) {
+      const std::size_t c = static_cast<std::size_t>(row(p.y())) * nx + col(p.x());
+      double best = kInf;
+      for (int k = cand_start[c]; k < cand_start[c + 1]; ++k) {
+        const Segment& s = segs[static_cast<std::size_t>(cand_segs[static_cast<std::size_t>(k)])];
+        if (s.box.distance2_to(p) > (best + kCandSlack_m) * (best + kCandSlack_m)) continue;
+        best = std::min(best, point_segment_distance(p, s.a, s.b));
+      }
+      return best;
+    }
     detail::Aabb q;
     q.add(p);
     return nearest(q, [&](const Segment& s, double) { return point_segment_distance(p, s.a, s.b); });
+  }
+
+  /// Distance of p from the area (0 inside).
+  double excursion(const Eigen::Vector2d& p) const { return inside(p) ? 0.0 : point_boundary_distance(p); }
+
+  /// The largest excursion(p) over the (nl+1) x (nw+1) samples p = c + u_i ax + v_j ay of a box with half
+  /// extents hl, hw (u_i = -hl + 2 hl i / nl, v_j likewise; nl, nw the smallest counts giving a spacing of at
+  /// most kSampleStep_m). Exactly the maximum over every sample, found by branch and bound: the signed
+  /// distance to the boundary (negative inside) is 1-Lipschitz, so no sample of a block of the sample grid
+  /// within radius r of a point q exceeds sd(q) + r; blocks whose bound cannot beat the best sample found so
+  /// far are not sampled. A pruned sample is strictly below the result (the bound carries a 1e-9 m slack for
+  /// rounding), so the result is the same double as a full scan.
+  double max_sample_excursion(const Eigen::Vector2d& c, const Eigen::Vector2d& ax, const Eigen::Vector2d& ay,
+                              double hl, double hw) const {
+    const int nl = std::max(1, static_cast<int>(std::ceil(2.0 * hl / kSampleStep_m)));
+    const int nw = std::max(1, static_cast<int>(std::ceil(2.0 * hw / kSampleStep_m)));
+    auto u_at = [&](int i) { return -hl + 2.0 * hl * i / nl; };
+    auto v_at = [&](int j) { return -hw + 2.0 * hw * j / nw; };
+    auto sample = [&](int i, int j) { return excursion(c + u_at(i) * ax + v_at(j) * ay); };
+    // The corners first: a box poking out of the area usually has its farthest sample there.
+    double worst = std::max({sample(0, 0), sample(nl, 0), sample(0, nw), sample(nl, nw)});
+    constexpr double kSlack_m = 1e-9;
+    struct Block {
+      int i0, i1, j0, j1;
+      double bound;
+    };
+    auto make_block = [&](int i0, int i1, int j0, int j1) {
+      const double uc = 0.5 * (u_at(i0) + u_at(i1)), vc = 0.5 * (v_at(j0) + v_at(j1));
+      const double hu = 0.5 * (u_at(i1) - u_at(i0)), hv = 0.5 * (v_at(j1) - v_at(j0));
+      const Eigen::Vector2d q = c + uc * ax + vc * ay;
+      const double d = point_boundary_distance(q);
+      const double sd = inside(q) ? -d : d;
+      return Block{i0, i1, j0, j1, sd + std::sqrt(hu * hu + hv * hv) + kSlack_m};
+    };
+    // Depth-first, the child with the larger bound first; blocks of at most kLeaf samples are scanned.
+    constexpr int kLeaf = 4;
+    Block stack[64];
+    int top = 0;
+    stack[top++] = make_block(0, nl, 0, nw);
+    while (top > 0) {
+      const Block b = stack[--top];
+      if (b.bound <= worst) continue;
+      const int ni = b.i1 - b.i0 + 1, nj = b.j1 - b.j0 + 1;
+      if (ni * nj <= kLeaf) {
+        for (int i = b.i0; i <= b.i1; ++i)
+          for (int j = b.j0; j <= b.j1; ++j) worst = std::max(worst, sample(i, j));
+        continue;
+      }
+      Block lo, hi;
+      if (ni >= nj) {
+        const int m = b.i0 + (ni - 1) / 2;
+        lo = make_block(b.i0, m, b.j0, b.j1);
+        hi = make_block(m + 1, b.i1, b.j0, b.j1);
+      } else {
+        const int m = b.j0 + (nj - 1) / 2;
+        lo = make_block(b.i0, b.i1, b.j0, m);
+        hi = make_block(b.i0, b.i1, m + 1, b.j1);
+      }
+      if (lo.bound > hi.bound) std::swap(lo, hi);
+      if (lo.bound > worst) stack[top++] = lo;
+      if (hi.bound > worst) stack[top++] = hi;
+    }
+    return worst;
   }
 
   /// Crossing-number point location along the +x ray through the point's grid row; each crossing is counted
@@ -258,7 +368,6 @@ double DrivableArea::inset_clearance(const OrientedBox& box) const {
   for (const auto& c : frame.corners()) q.add(c);
   // Exact nearest boundary distance: the nearest segment is among the candidates of the cells the box meets.
   double d_min = kInf, d2_min = kInf;
-  int last = -1;
   if (q.lo.x() > a.origin.x() + a.nx * a.cell_m || q.hi.x() < a.origin.x() || q.lo.y() > a.origin.y() + a.ny * a.cell_m ||
       q.hi.y() < a.origin.y()) {
     d_min = a.nearest(q, [&](const Segment& s, double) {
@@ -269,28 +378,21 @@ double DrivableArea::inset_clearance(const OrientedBox& box) const {
     const int i0 = a.col(q.lo.x()), i1 = a.col(q.hi.x()), j0 = a.row(q.lo.y()), j1 = a.row(q.hi.y());
     // Visit the cells in increasing order of their lower bound; stop once no cell can improve d_min.
     constexpr int kMaxCells = 64;
-    std::pair<double, int> order[kMaxCells];
+    struct CellOrder {
+      double lb;
+      int c;
+    };
+    CellOrder order[kMaxCells];  // uninitialised: only the first n entries are written and read
     const int ncell = (i1 - i0 + 1) * (j1 - j0 + 1);
     int n = 0;
     // Neighbouring cells share most of their candidates: each segment is evaluated once per query (a
-    // bitset on the stack for up to kMaxSeen segments, else only consecutive repeats are skipped). The
-    // minimum does not depend on how often or in which order a segment is visited.
-    constexpr std::size_t kMaxSeen = 16384;
-    std::uint64_t seen[kMaxSeen / 64];
-    const bool dedupe = a.segs.size() <= kMaxSeen;
-    if (dedupe) std::memset(seen, 0, (a.segs.size() + 63) / 64 * sizeof(std::uint64_t));
+    // per-thread stamp per segment, so nothing is cleared per query). The minimum does not depend on how
+    // often or in which order a segment is visited.
+    SeenStamps& seen = seen_stamps(a.segs.size());
     auto visit = [&](std::size_t c) {
       for (int k = a.cand_start[c]; k < a.cand_start[c + 1]; ++k) {
         const int si = a.cand_segs[static_cast<std::size_t>(k)];
-        if (dedupe) {
-          std::uint64_t& w = seen[static_cast<std::size_t>(si) >> 6];
-          const std::uint64_t bit = std::uint64_t{1} << (static_cast<unsigned>(si) & 63u);
-          if (w & bit) continue;
-          w |= bit;
-        } else {
-          if (si == last) continue;
-          last = si;
-        }
+        if (!seen.first_visit(static_cast<std::size_t>(si))) continue;
         const Segment& s = a.segs[static_cast<std::size_t>(si)];
         if (q.distance2(s.box) >= d2_min) continue;
         const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
@@ -314,9 +416,9 @@ double DrivableArea::inset_clearance(const OrientedBox& box) const {
           const int c = j * a.nx + i;
           order[static_cast<std::size_t>(n++)] = {a.cell_lb[static_cast<std::size_t>(c)], c};
         }
-      std::sort(order, order + n);
-      for (int k = 0; k < n && order[static_cast<std::size_t>(k)].first < d_min; ++k)
-        visit(static_cast<std::size_t>(order[static_cast<std::size_t>(k)].second));
+      std::sort(order, order + n, [](const CellOrder& x, const CellOrder& y) { return x.lb < y.lb || (x.lb == y.lb && x.c < y.c); });
+      for (int k = 0; k < n && order[static_cast<std::size_t>(k)].lb < d_min; ++k)
+        visit(static_cast<std::size_t>(order[static_cast<std::size_t>(k)].c));
     } else {
       for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i)
@@ -339,18 +441,7 @@ double DrivableArea::inset_clearance(const OrientedBox& box) const {
     if (inside) return d_min;
   }
   // Part of the box may be outside: the largest distance from the area over box samples at <= 0.1 m.
-  const int nl = std::max(1, static_cast<int>(std::ceil(2.0 * hl / kSampleStep_m)));
-  const int nw = std::max(1, static_cast<int>(std::ceil(2.0 * hw / kSampleStep_m)));
-  double worst = 0.0;
-  for (int i = 0; i <= nl; ++i) {
-    const double u = -hl + 2.0 * hl * i / nl;
-    for (int j = 0; j <= nw; ++j) {
-      const double v = -hw + 2.0 * hw * j / nw;
-      const Eigen::Vector2d p = box.center + u * ax + v * ay;
-      if (a.inside(p)) continue;
-      worst = std::max(worst, a.point_boundary_distance(p));
-    }
-  }
+  const double worst = a.max_sample_excursion(box.center, ax, ay, hl, hw);
   // Excursions below kCoincident_m are rounding noise of the sample positions (a box touching from inside).
   if (worst > tolerance::kCoincident_m) return -worst;
   if (d_min > 0.0) return -tolerance::kCoincident_m;  // e.g. a hole smaller than the sample step inside the box

@@ -54,6 +54,12 @@ struct Aabb {
   }
   /// Lower bound of the distance between any point of this box and any point of `o` (0 if they overlap).
   double distance(const Aabb& o) const { return std::sqrt(distance2(o)); }
+  /// Squared distance from p to this box (0 inside), never above the squared distance to any point of it.
+  double distance2_to(const Eigen::Vector2d& p) const {
+    const double dx = std::max(0.0, std::max(lo.x() - p.x(), p.x() - hi.x()));
+    const double dy = std::max(0.0, std::max(lo.y() - p.y(), p.y() - hi.y()));
+    return dx * dx + dy * dy;
+  }
   double distance2(const Aabb& o) const {
     const double dx = std::max(0.0, std::max(o.lo.x() - hi.x(), lo.x() - o.hi.x()));
     const double dy = std::max(0.0, std::max(o.lo.y() - hi.y(), lo.y() - o.hi.y()));

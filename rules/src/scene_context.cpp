@@ -354,9 +354,9 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       if (!forbidden_somewhere || side->polyline.size() < 2) continue;
       BoundaryGeo b;
       b.id = lane.id + (side == &lane.left ? "/left" : "/right");
-      b.line = side->polyline;
+      b.line = cf::geometry::IndexedPolyline(side->polyline);
       b.marking = side->marking;
-      b.box = aabb_of(b.line);
+      b.box = aabb_of(side->polyline);
       c.boundaries_.push_back(std::move(b));
     }
   }

@@ -28,7 +28,7 @@ class SolidBoundaryRule final : public Rule {
     const Aabb ra = detail::rollout_aabb(ctx.rollout);
     std::vector<std::pair<double, std::size_t>> order;
     for (std::size_t i = 0; i < bounds.size(); ++i) {
-      const bool from_left = cf::geometry::side_of(bounds[i].line, c0) > 0;
+      const bool from_left = bounds[i].line.side_of(c0) > 0;
       if (!cf::scene::crossing_forbidden(bounds[i].marking, from_left)) continue;
       order.emplace_back(ra.distance(bounds[i].box), i);
     }
@@ -42,7 +42,8 @@ class SolidBoundaryRule final : public Rule {
     std::vector<std::size_t> touched;  // boundaries within the threshold
     for (const auto& [bd, i] : order) {
       if (bd > thr && bd >= best) break;  // neither closer nor within the threshold
-      const auto contact = cf::geometry::polyline_contact(ctx.rollout, bounds[i].line);
+      // first_within_us: the first dense state within the threshold (solid_boundary_fails).
+      const auto contact = cf::geometry::polyline_contact(ctx.rollout, bounds[i].line, thr);
       const double d = contact.first_contact_us ? 0.0 : contact.min_distance_m;
       if (d < best) {
         best = d;
@@ -50,14 +51,9 @@ class SolidBoundaryRule final : public Rule {
       }
       if (detail::solid_boundary_fails(d, ctx.thresholds)) {
         touched.push_back(i);
+        // The first violation: the swept contact or an earlier state within the threshold.
         std::optional<std::int64_t> t = contact.first_contact_us;
-        for (const auto& s : ctx.rollout.states) {
-          if (t && s.t_us >= *t) break;
-          if (detail::solid_boundary_fails(cf::geometry::distance(s.box, bounds[i].line), ctx.thresholds)) {
-            t = s.t_us;
-            break;
-          }
-        }
+        if (contact.first_within_us && (!t || *contact.first_within_us < *t)) t = contact.first_within_us;
         if (t && (!r.first_violation_us || *t < *r.first_violation_us)) r.first_violation_us = t;
       }
     }

@@ -64,3 +64,30 @@ TEST(CmdGenerate, UnknownClassIsAnError) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("unknown class 'nope'"), std::string::npos) << r.err;
 }
+
+// --all-classes: 31 tuples per scene (reference + 30), the forced ones counted in the summary (JSON and text)
+// and marked in the file; with --classes, only those classes are forced.
+TEST(CmdGenerate, AllClassesForcesEveryClassAndCountsTheForcedTuples) {
+  const auto out = tmp("all.jsonl"), summary = tmp("all_summary.json");
+  const auto r = run_cfgen("generate " + repo("examples/scenes") + " -o " + out.string() +
+                           " -j 2 --all-classes --summary-json " + summary.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto sj = nlohmann::json::parse(slurp(summary));
+  EXPECT_EQ(sj["tuples"], 6 * 31);
+  std::int64_t forced = 0;
+  std::istringstream in(slurp(out));
+  for (std::string l; std::getline(in, l);)
+    forced += nlohmann::json::parse(l)["activation"].get<std::string>().rfind("forced: ", 0) == 0;
+  EXPECT_GT(forced, 0);
+  EXPECT_EQ(sj["forced_tuples"], forced);
+  EXPECT_NE(r.err.find(std::to_string(forced) + " of them forced by --all-classes"), std::string::npos) << r.err;
+
+  const auto two = tmp("two.jsonl");
+  const auto r2 = run_cfgen("generate " + repo("examples/scenes/red_light.json") + " -o " + two.string() +
+                            " -q --all-classes --no-reference --classes turn_left,4");
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  std::istringstream in2(slurp(two));
+  std::vector<std::string> classes;
+  for (std::string l; std::getline(in2, l);) classes.push_back(nlohmann::json::parse(l)["instruction"]["class_id"]);
+  EXPECT_EQ(classes, (std::vector<std::string>{"turn_left", "change_to_the_left_lane"}));
+}

@@ -244,3 +244,55 @@ TEST(Generate, OutputIsDeterministicAndMatchesTheGoldenFile) {
   ss << in.rdbuf();
   EXPECT_TRUE(ss.str() == all) << "output differs from " << golden << " (review, then CF_UPDATE_GOLDEN=1)";
 }
+
+// all_classes: every scene gets all 30 counterfactual classes. Those the cues activate are the same tuples
+// as without the option (up to their running tuple index); the others say "forced: inactive: <why>" and are
+// counted as forced; every tuple is still labelled by the rules (forced ones too), with the fallback target
+// when rejected.
+TEST(Generate, AllClassesAddsForcedTuplesAndKeepsTheActivatedOnes) {
+  cf::core::GeneratorOptions o;
+  o.tool_version = "cfgen test";
+  const cf::core::Generator plain(o);
+  o.all_classes = true;
+  const cf::core::Generator all(o);
+  int forced_total = 0, forced_executable = 0;
+  for (const auto& name : kScenes) {
+    const auto sc = load(name);
+    const auto a = all.run(sc), p = plain.run(sc);
+    EXPECT_EQ(a.activated, 30) << name;
+    const auto ma = by_class(a), mp = by_class(p);
+    EXPECT_EQ(ma.size(), 30u) << name;
+    cf::core::GenerateSummary sum;
+    sum.add(a);
+    int forced = 0;
+    for (const auto& t : a.tuples) forced += t.forced;
+    json fallback_path;
+    EXPECT_EQ(sum.forced_tuples, forced);
+    EXPECT_EQ(forced, 30 - static_cast<int>(mp.size())) << name;
+    for (const auto& [cls, j] : ma) {
+      const std::string act = j["activation"];
+      if (mp.count(cls)) {
+        json x = j, y = mp.at(cls);
+        x.erase("tuple_id");
+        y.erase("tuple_id");
+        EXPECT_EQ(x, y) << name << " " << cls;
+      } else {
+        ++forced_total;
+        EXPECT_EQ(act.rfind("forced: inactive: ", 0), 0u) << name << " " << cls << ": " << act;
+        if (j["executable"]) ++forced_executable;
+      }
+      // Rejected (forced or not): the scene's one fallback target.
+      if (!j["executable"]) {
+        EXPECT_TRUE(j["fallback_used"]);
+        if (fallback_path.is_null()) fallback_path = j["path"];
+        EXPECT_EQ(j["path"], fallback_path) << name << " " << cls;
+      }
+    }
+    // The reference tuple is unchanged.
+    ASSERT_FALSE(a.tuples.empty());
+    EXPECT_EQ(a.tuples.front().json, p.tuples.front().json) << name;
+  }
+  EXPECT_GT(forced_total, 60);
+  EXPECT_GT(forced_executable, 0);                // e.g. "stop" on a free road is still executable
+  EXPECT_LT(forced_executable, forced_total / 2);  // most forced requests are rejected
+}

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <numbers>
+#include <optional>
 
 #include "cf/geometry/polygon.hpp"
 #include "property.hpp"
@@ -76,6 +78,107 @@ TEST(CrossingProperty, SweepMissesNoThinLine) {
   }
   EXPECT_GT(hits, 50);
   EXPECT_GT(between, 10);
+}
+
+
+// A random curvy rollout: 9 poses over 4 s (speed, heading and lateral drift random), a car-sized footprint.
+Rollout random_rollout(test::Rng& rng) {
+  std::vector<std::int64_t> t;
+  std::vector<Pose2> poses;
+  std::vector<double> v;
+  Eigen::Vector2d p(rng.uniform(-20, 20), rng.uniform(-20, 20));
+  double yaw = rng.uniform(-3.1, 3.1);
+  const double speed = rng.uniform(0.0, 25.0), yaw_rate = rng.uniform(-0.6, 0.6);
+  for (int k = 0; k <= 8; ++k) {
+    t.push_back(k * 500000);
+    poses.push_back(Pose2{p, yaw});
+    v.push_back(speed);
+    p += 0.5 * speed * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    yaw += 0.5 * yaw_rate;
+  }
+  return rollout_footprint(t, poses, v, rng.uniform(1.0, 6.0), rng.uniform(0.8, 2.6), rng.uniform(-1.5, 1.5));
+}
+
+// A random polyline of 1 to 120 points around the rollout's area (some repeated points, some long segments).
+Polyline2 random_line(test::Rng& rng) {
+  const int n = 1 + static_cast<int>(rng.uniform(0, 120));
+  Polyline2 l;
+  Eigen::Vector2d q(rng.uniform(-60, 60), rng.uniform(-60, 60));
+  double dir = rng.uniform(-3.1, 3.1);
+  for (int i = 0; i < n; ++i) {
+    l.push_back(q);
+    if (rng.uniform(0, 1) < 0.05) continue;  // a repeated point (zero-length segment)
+    dir += rng.uniform(-0.4, 0.4);
+    q += rng.uniform(0.2, rng.uniform(0, 1) < 0.1 ? 30.0 : 3.0) * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+  }
+  return l;
+}
+
+// Property: the indexed queries return exactly what the plain definitions give: side_of bit for bit, the
+// minimum distance equal to the minimum of distance(state box, line) over the dense states, first_within_us
+// the first state within the distance; and the swept first contact is never later than a 1 ms brute force
+// and at most one 1 ms leaf earlier.
+TEST(CrossingProperty, IndexedPolylineMatchesPlainDefinitions) {
+  test::Rng rng(0x5eed0502);
+  int contacts = 0, near_misses = 0, within = 0;
+  for (int c = 0; c < 400; ++c) {
+    const Rollout r = random_rollout(rng);
+    const Polyline2 line = random_line(rng);
+    const IndexedPolyline ix(line);
+    SCOPED_TRACE("case " + std::to_string(c));
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector2d q(rng.uniform(-80, 80), rng.uniform(-80, 80));
+      ASSERT_EQ(ix.side_of(q), side_of(line, q)) << test::repr(q);
+    }
+    const double w = rng.uniform(0.0, 3.0);
+    const PolylineContact pc = polyline_contact(r, ix, w);
+    double min_d = std::numeric_limits<double>::infinity();
+    std::optional<std::int64_t> first_within;
+    for (const auto& s : r.states) {
+      const double d = distance(s.box, line);
+      min_d = std::min(min_d, d);
+      if (!first_within && d <= w) first_within = s.t_us;
+    }
+    ASSERT_EQ(pc.min_distance_m, min_d);
+    ASSERT_EQ(pc.first_within_us, first_within);
+    if (first_within) ++within;
+    ASSERT_EQ(pc.start_left, side_of(line, r.states.front().box.center) > 0.0);
+    ASSERT_EQ(pc.centre_crossed, (side_of(line, r.states.back().box.center) > 0.0) != pc.start_left);
+    // The plain overload is the indexed one.
+    const PolylineContact plain = polyline_contact(r, line);
+    ASSERT_EQ(plain.min_distance_m, pc.min_distance_m);
+    ASSERT_EQ(plain.first_contact_us, pc.first_contact_us);
+    // Swept contact against a 1 ms brute force over the interpolated boxes.
+    std::optional<std::int64_t> brute;
+    double brute_min = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < r.states.size() && !brute; ++k) {
+      const OrientedBox &a = r.states[k].box, &b = r.states[k + 1].box;
+      const std::int64_t t0 = r.states[k].t_us, t1 = r.states[k + 1].t_us;
+      for (std::int64_t t = t0 + (k == 0 ? 0 : 1000); t <= t1 && !brute; t += 1000) {
+        const double f = static_cast<double>(t - t0) / static_cast<double>(t1 - t0);
+        OrientedBox m = a;
+        m.center = a.center + f * (b.center - a.center);
+        m.yaw_rad = wrap_angle(a.yaw_rad + f * wrap_angle(b.yaw_rad - a.yaw_rad));
+        const double d = distance(m, line);
+        brute_min = std::min(brute_min, d);
+        if (d == 0.0) brute = t;
+      }
+    }
+    if (brute) {
+      ++contacts;
+      ASSERT_TRUE(pc.first_contact_us.has_value());
+      EXPECT_LE(*pc.first_contact_us, *brute);
+      EXPECT_GE(*pc.first_contact_us, *brute - 1000);
+    } else if (pc.first_contact_us) {
+      // Only a contact within one leaf of travel of the sampled boxes can be reported without being sampled.
+      ++near_misses;
+      EXPECT_LT(brute_min, 0.05) << "contact reported at " << *pc.first_contact_us << " with the boxes " << brute_min
+                                 << " m away";
+    }
+  }
+  EXPECT_GT(contacts, 30);
+  EXPECT_GT(within, 40);
+  EXPECT_LT(near_misses, 10);
 }
 
 }  // namespace

@@ -163,5 +163,29 @@ TEST(DrivableProperty, MatchesBruteForceMonotoneAndRigidInvariant) {
   EXPECT_GT(outside, 80);
 }
 
+
+// Property: the excursion of a box partly or wholly outside (found by branch and bound over the 0.1 m
+// samples) is the full scan's maximum, for boxes far from the area and boxes much larger than a car.
+TEST(DrivableProperty, ExcursionOfFarAndLargeBoxesMatchesTheFullSampleScan) {
+  const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(60, 100), {rect(40, -2, 44, 0)}}};
+  const DrivableArea area(polys);
+  test::Rng rng(0x5eed0402);
+  int far = 0, straddling = 0;
+  for (int c = 0; c < 120; ++c) {
+    OrientedBox b;
+    b.center = {rng.uniform(-40, 140), rng.uniform(-40, 40)};
+    b.yaw_rad = rng.uniform(-3.1, 3.1);
+    b.half_length_m = rng.uniform(0.3, 5.0);
+    b.half_width_m = rng.uniform(0.3, 1.5);
+    SCOPED_TRACE("box " + repr(b));
+    const double ref = brute_inset(polys, b);
+    if (ref > 0) continue;
+    (ref < -5.0 ? far : straddling)++;
+    EXPECT_NEAR(area.inset_clearance(b), ref, 1e-12);
+  }
+  EXPECT_GT(far, 30);
+  EXPECT_GT(straddling, 5);
+}
+
 }  // namespace
 }  // namespace cf::geometry

@@ -245,10 +245,11 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
 
   int index = 0;
   auto emit = [&](const InstructionClass& cls, const Candidate& cand, const Checked& c, bool reference,
-                  const std::string& activation) {
+                  const std::string& activation, bool forced) {
     GeneratedTuple t;
     t.class_id = std::string(cls.id);
     t.reference = reference;
+    t.forced = forced;
     t.executable = reference || c.report.executable;
     t.fallback_used = !t.executable;
     t.failed_rules = failed_rules(c.report.results);
@@ -341,19 +342,20 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
         cand.note = "expert future";
         cand.limits = options_.planner.limits;
         cand.curvature_max_inv_m = options_.planner.curvature_max_inv_m;
-        emit(*rc.cls, cand, check(*ref, cand.intent), true, "reference: " + rc.reason);
+        emit(*rc.cls, cand, check(*ref, cand.intent), true, "reference: " + rc.reason, false);
       }
     }
   }
 
   // Algorithm 1, lines 2-35: activated counterfactual classes, in library order.
   for (const Activation& a : activate(cues)) {
-    if (!a.active) continue;
+    if (!a.active && !options_.all_classes) continue;
     const InstructionClass& cls = *a.cls;
     if (!options_.classes.empty() && !options_.classes.count(std::string(cls.id))) continue;
     ++out.activated;
     const Candidate cand = build_candidate(cues, cls, options_.planner, a.side);
-    emit(cls, cand, check(cand.trajectory, cand.intent), false, a.reason);
+    emit(cls, cand, check(cand.trajectory, cand.intent), false, a.active ? a.reason : "forced: " + a.reason,
+         !a.active);
   }
   return out;
 }
@@ -364,6 +366,7 @@ void GenerateSummary::add(const SceneTuples& s) {
   for (const auto& t : s.tuples) {
     ++tuples;
     if (t.reference) ++reference_tuples;
+    if (t.forced) ++forced_tuples;
     if (t.executable) ++executable;
     ++per_class[t.class_id];
     if (t.executable) ++per_class_exec[t.class_id];
@@ -385,7 +388,8 @@ std::string GenerateSummary::to_json() const {
   return "{\"scenes_read\":" + std::to_string(scenes_read) + ",\"scenes_skipped\":" + std::to_string(scenes_skipped) +
          ",\"scenes_other_shards\":" + std::to_string(scenes_other_shards) +
          ",\"skipped_by_reason\":" + map_json(skipped_by_reason) + ",\"tuples\":" + std::to_string(tuples) +
-         ",\"reference_tuples\":" + std::to_string(reference_tuples) + ",\"executable\":" + std::to_string(executable) +
+         ",\"reference_tuples\":" + std::to_string(reference_tuples) +
+         ",\"forced_tuples\":" + std::to_string(forced_tuples) + ",\"executable\":" + std::to_string(executable) +
          ",\"executable_ratio\":" + format_number(executable_ratio()) +
          ",\"fallback_failed_scenes\":" + std::to_string(fallback_failed_scenes) +
          ",\"per_class\":" + map_json(per_class) + ",\"per_class_executable\":" + map_json(per_class_exec) +

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "cf/geometry/crossing.hpp"
 #include "cf/geometry/drivable.hpp"
 #include "cf/geometry/frenet.hpp"
 #include "cf/geometry/obstacles.hpp"
@@ -48,7 +49,7 @@ struct LaneGeo {
 /// A lane boundary whose crossing is forbidden from at least one side.
 struct BoundaryGeo {
   std::string id;                ///< "<lane id>/left" or "<lane id>/right"
-  Polyline2 line;                ///< in the lane's travel direction
+  cf::geometry::IndexedPolyline line;  ///< in the lane's travel direction, indexed for the rule's queries
   cf::scene::MarkingType marking = cf::scene::MarkingType::kNone;
   Aabb box;
 };

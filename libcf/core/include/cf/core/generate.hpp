@@ -28,6 +28,10 @@ struct GeneratorOptions {
   CueOptions cues;
   /// Restrict counterfactual classes to these ids (empty = all 30). The reference tuple is always kept.
   std::set<std::string> classes;
+  /// Instantiate every class of the library (within `classes`) whatever the cues say: dense counterfactuals
+  /// (every scene gets all 30, most of them rejected), and the ~30-candidate workload of issue 4's speed goal.
+  /// A class the cues would not activate records "forced: inactive: <why>" as its activation reason.
+  bool all_classes = false;
   bool include_reference = true;
   std::string tool_version;      ///< recorded in every tuple
 };
@@ -37,6 +41,7 @@ struct GeneratedTuple {
   std::string json;
   std::string class_id;
   bool reference = false;
+  bool forced = false;  ///< instantiated by `all_classes` although the cues do not activate the class
   bool executable = false;
   bool fallback_used = false;
   std::vector<std::string> failed_rules;  ///< rules that failed on the candidate (rule-name order)
@@ -73,6 +78,7 @@ struct GenerateSummary {
   std::int64_t scenes_other_shards = 0;
   std::int64_t tuples = 0;
   std::int64_t reference_tuples = 0;
+  std::int64_t forced_tuples = 0;  ///< counterfactuals whose class the cues did not activate (`all_classes`)
   std::int64_t executable = 0;
   std::int64_t fallback_failed_scenes = 0;
   std::map<std::string, std::int64_t> per_class;        ///< tuples per class id
