@@ -257,15 +257,18 @@ struct DrivableArea::Impl {
   /// within radius r of a point q exceeds sd(q) + r; blocks whose bound cannot beat the best sample found so
   /// far are not sampled. A pruned sample is strictly below the result (the bound carries a 1e-9 m slack for
   /// rounding), so the result is the same double as a full scan.
+  ///
+  /// With `lower` > 0 only a maximum above it is wanted: the search starts from it, and the result is `lower`
+  /// when no sample exceeds it (else the exact maximum, as without it).
   double max_sample_excursion(const Eigen::Vector2d& c, const Eigen::Vector2d& ax, const Eigen::Vector2d& ay,
-                              double hl, double hw) const {
+                              double hl, double hw, double lower = 0.0) const {
     const int nl = std::max(1, static_cast<int>(std::ceil(2.0 * hl / kSampleStep_m)));
     const int nw = std::max(1, static_cast<int>(std::ceil(2.0 * hw / kSampleStep_m)));
     auto u_at = [&](int i) { return -hl + 2.0 * hl * i / nl; };
     auto v_at = [&](int j) { return -hw + 2.0 * hw * j / nw; };
     auto sample = [&](int i, int j) { return excursion(c + u_at(i) * ax + v_at(j) * ay); };
     // The corners first: a box poking out of the area usually has its farthest sample there.
-    double worst = std::max({sample(0, 0), sample(nl, 0), sample(0, nw), sample(nl, nw)});
+    double worst = std::max({lower, sample(0, 0), sample(nl, 0), sample(0, nw), sample(nl, nw)});
     constexpr double kSlack_m = 1e-9;
     struct Block {
       int i0, i1, j0, j1;
@@ -358,7 +361,7 @@ DrivableArea& DrivableArea::operator=(DrivableArea&&) noexcept = default;
 bool DrivableArea::empty() const { return impl_->segs.empty(); }
 const std::vector<PolygonWithHoles2>& DrivableArea::polygons() const { return impl_->polygons; }
 
-double DrivableArea::inset_clearance(const OrientedBox& box) const {
+double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const {
   const Impl& a = *impl_;
   if (a.segs.empty()) return -kInf;
   const detail::BoxFrame frame(box);  // axes evaluated once (same values as axis_x() / axis_y() / corners())
@@ -441,7 +444,10 @@ double DrivableArea::inset_clearance(const OrientedBox& box) const {
     if (inside) return d_min;
   }
   // Part of the box may be outside: the largest distance from the area over box samples at <= 0.1 m.
-  const double worst = a.max_sample_excursion(box.center, ax, ay, hl, hw);
+  // Below a negative floor only a larger excursion matters: the search starts from it.
+  const double lower = floor < -tolerance::kCoincident_m ? -floor : 0.0;
+  const double worst = a.max_sample_excursion(box.center, ax, ay, hl, hw, lower);
+  if (lower > 0.0 && worst <= lower) return floor;  // no sample is farther out than -floor: clearance >= floor
   // Excursions below kCoincident_m are rounding noise of the sample positions (a box touching from inside).
   if (worst > tolerance::kCoincident_m) return -worst;
   if (d_min > 0.0) return -tolerance::kCoincident_m;  // e.g. a hole smaller than the sample step inside the box

@@ -187,5 +187,34 @@ TEST(DrivableProperty, ExcursionOfFarAndLargeBoxesMatchesTheFullSampleScan) {
   EXPECT_GT(straddling, 5);
 }
 
+
+// Property: with a floor, the clearance is exact below it and at least the floor otherwise.
+TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
+  const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(60, 100), {rect(40, -2, 44, 0)}}};
+  const DrivableArea area(polys);
+  test::Rng rng(0x5eed0403);
+  int exact = 0, floored = 0;
+  for (int c = 0; c < 400; ++c) {
+    OrientedBox b;
+    b.center = {rng.uniform(-20, 120), rng.uniform(-20, 20)};
+    b.yaw_rad = rng.uniform(-3.1, 3.1);
+    b.half_length_m = rng.uniform(0.3, 3.0);
+    b.half_width_m = rng.uniform(0.3, 1.2);
+    const double full = area.inset_clearance(b);
+    const double floor = rng.uniform(-12.0, 3.0);
+    SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor));
+    const double v = area.inset_clearance(b, floor);
+    if (full < floor) {
+      ++exact;
+      EXPECT_EQ(v, full);
+    } else {
+      ++floored;
+      EXPECT_GE(v, floor);
+    }
+  }
+  EXPECT_GT(exact, 80);
+  EXPECT_GT(floored, 80);
+}
+
 }  // namespace
 }  // namespace cf::geometry
