@@ -5,10 +5,13 @@
 // single-threaded per scene; `cfgen generate --jobs N` scales across scenes).
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "cf/base/atomic_file.hpp"
 #include "cf/core/generate.hpp"
 #include "cf/io/bench2drive.hpp"
 #include "cf/io/native_scene.hpp"
@@ -29,17 +32,33 @@ std::vector<cf::scene::Scene> load_examples() {
 
 /// Generates the scenes round-robin; counters: scenes/s, tuples per scene, CPU time per tuple (planning,
 /// rule checks, JSON; the scene's share of cues, SceneContext and the fallback included), output bytes.
-void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>& scenes, bool all_classes) {
+/// With `write_file`, every tuple line is also written to a file the way `cfgen generate` writes it
+/// (cf::AtomicFile: buffered writes, fsync and rename at the end), so the figure runs "to written tuples".
+void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>& scenes, bool all_classes,
+                   bool write_file = false) {
   cf::core::GeneratorOptions o;
   o.tool_version = "bench";
   o.all_classes = all_classes;
   const cf::core::Generator gen(o);
+  const std::string path = (std::filesystem::temp_directory_path() / "cfgen_bench_generate.jsonl").string();
+  std::unique_ptr<cf::AtomicFile> out;
+  if (write_file) out = std::make_unique<cf::AtomicFile>(path);
   std::size_t i = 0, tuples = 0, bytes = 0;
   for (auto _ : state) {
     const auto st = gen.run(scenes[i++ % scenes.size()]);
     tuples += st.tuples.size();
-    for (const auto& t : st.tuples) bytes += t.json.size() + 1;
+    for (const auto& t : st.tuples) {
+      bytes += t.json.size() + 1;
+      if (out) {
+        out->write(t.json);
+        out->write("\n");
+      }
+    }
     benchmark::DoNotOptimize(st);
+  }
+  if (out) {
+    out->commit();
+    std::filesystem::remove(path);
   }
   state.counters["scenes_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["tuples_per_scene"] = static_cast<double>(tuples) / static_cast<double>(state.iterations());
@@ -91,6 +110,11 @@ void BM_GenerateBench2DriveFrameAllClasses(benchmark::State& state) {
   run_generator(state, scenes, true);
 }
 BENCHMARK(BM_GenerateBench2DriveFrameAllClasses)->Unit(benchmark::kMicrosecond);
+void BM_GenerateBench2DriveFrameAllClassesWritten(benchmark::State& state) {
+  static const auto scenes = load_bench2drive();
+  run_generator(state, scenes, true, true);
+}
+BENCHMARK(BM_GenerateBench2DriveFrameAllClassesWritten)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace
 
