@@ -4,6 +4,7 @@
 // which is issue 4's "about 30 candidates" goal of 300 scenes/s per core. One core (the Generator is
 // single-threaded per scene; `cfgen generate --jobs N` scales across scenes).
 #include <benchmark/benchmark.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <memory>
@@ -40,7 +41,8 @@ void run_generator(benchmark::State& state, const std::vector<cf::scene::Scene>&
   o.tool_version = "bench";
   o.all_classes = all_classes;
   const cf::core::Generator gen(o);
-  const std::string path = (std::filesystem::temp_directory_path() / "cfgen_bench_generate.jsonl").string();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("cfgen_bench_generate." + std::to_string(::getpid()) + ".jsonl")).string();
   std::unique_ptr<cf::AtomicFile> out;
   if (write_file) out = std::make_unique<cf::AtomicFile>(path);
   std::size_t i = 0, tuples = 0, bytes = 0;

@@ -172,11 +172,18 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
   // then the swept test of the interval ending at it, until the first contact.
   //
   // The swept test refines an interval down to kRefine_us leaves and reports the first leaf whose swept hull
-  // may meet a segment. It is skipped when no leaf hull can: every point of the box moves by at most
-  // D = |dc| + r |dyaw| + |dhl| + |dhw| over the interval (r the larger half-diagonal), linearly in time, so
-  // every intermediate box is at least (d0 + d1 - D) / 2 from the line; a leaf hull lies within lambda * D
-  // (lambda = leaf / interval) of its first box, inflated by at most the interval's sagitta. When that bound
-  // exceeds kSweepSkip_m the separating-axis test rejects every leaf, so skipping changes nothing.
+  // may meet a segment. It is skipped when no leaf hull can:
+  //  - every point of the box moves by at most D = |dc| + r |dyaw| + |dhl| + |dhw| over the interval (r the
+  //    larger half-diagonal), linearly in time, so every intermediate box is at least (d0 + d1 - D) / 2 from
+  //    the line;
+  //  - a leaf's hull (of its two end boxes) lies within lambda * D of its first box (lambda = leaf /
+  //    interval), and its inflation radius is at most the interval's sagitta r (1 - cos(dyaw / 2));
+  //  - so the bound below is a lower bound of every leaf hull's distance from every segment, beyond its
+  //    inflation. may_intersect rejects a leaf when one of its axes (hull edge normals, segment normals,
+  //    centroid axis) shows a gap above the inflation; the hull of two rectangles has interior angles of at
+  //    least 90 degrees, so some edge or segment normal shows at least 1/sqrt(2) of the Euclidean gap, and a
+  //    gap above kSweepSkip_m (1 mm, about 10^4 times the sagitta of a 1 ms leaf at any realistic yaw rate)
+  //    is always rejected. Skipping therefore changes nothing.
   std::vector<std::size_t> near;  // segments whose box meets the interval's box (the only ones tested)
   double prev_d = 0.0;
   for (std::size_t k = 0; k < es.size(); ++k) {

@@ -23,8 +23,13 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Sample spacing (m) of the box points whose distance from the area defines a negative clearance.
 constexpr double kSampleStep_m = 0.1;
-/// Slack (m) of the per-cell candidate lists and of the pruning bounds over them, far above rounding.
+/// Slack (m) of the per-cell candidate lists and of every pruning bound over them, far above rounding: this
+/// much, plus 64 ulps of the largest coordinate involved (`Impl::slack_m`, `slack_at`), so the argument holds
+/// at map coordinates in the millions of metres as well.
 constexpr double kCandSlack_m = 1e-9;
+double slack_at(double magnitude_m) {
+  return kCandSlack_m + 64.0 * std::numeric_limits<double>::epsilon() * std::abs(magnitude_m);
+}
 
 struct Segment {
   Eigen::Vector2d a, b;
@@ -72,6 +77,7 @@ struct DrivableArea::Impl {
   // Uniform grid over the boundary's bounding box; cell (i, j) lists the segments whose AABB meets it.
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   double cell_m = 1.0;
+  double slack_m = kCandSlack_m;  // slack_at(the largest boundary coordinate)
   int nx = 0, ny = 0;
   std::vector<int> cell_start;  // CSR offsets, size nx*ny+1
   std::vector<int> cell_segs;
@@ -129,7 +135,7 @@ struct DrivableArea::Impl {
           });
         }
         // The slack keeps every segment that can be nearest despite the rounding of ub and of the distances.
-        const double lim = ub + kCandSlack_m;
+        const double lim = ub + slack_m;
         found.clear();
         const int k = static_cast<int>(std::ceil(lim / cell_m));
         for (int jj = std::max(0, j - k); jj <= std::min(ny - 1, j + k); ++jj)
@@ -181,6 +187,7 @@ struct DrivableArea::Impl {
     cell_m = std::max({2.0 * total_len / static_cast<double>(segs.size()), 1e-3,
                        std::sqrt(std::max(ext.x(), 1e-3) * std::max(ext.y(), 1e-3) / 4.0e6)});
     origin = all.lo;
+    slack_m = slack_at(std::max({std::abs(all.lo.x()), std::abs(all.lo.y()), std::abs(all.hi.x()), std::abs(all.hi.y())}));
     nx = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_m)) + 1);
     ny = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_m)) + 1);
     Buckets cells = build_buckets(segs.size(), static_cast<std::size_t>(nx) * ny, [&](std::size_t k, auto&& add) {
@@ -237,7 +244,7 @@ struct DrivableArea::Impl {
       double best = kInf;
       for (int k = cand_start[c]; k < cand_start[c + 1]; ++k) {
         const Segment& s = segs[static_cast<std::size_t>(cand_segs[static_cast<std::size_t>(k)])];
-        if (s.box.distance2_to(p) > (best + kCandSlack_m) * (best + kCandSlack_m)) continue;
+        if (s.box.distance2_to(p) > (best + slack_m) * (best + slack_m)) continue;
         best = std::min(best, point_segment_distance(p, s.a, s.b));
       }
       return best;
@@ -255,8 +262,8 @@ struct DrivableArea::Impl {
   /// most kSampleStep_m). Exactly the maximum over every sample, found by branch and bound: the signed
   /// distance to the boundary (negative inside) is 1-Lipschitz, so no sample of a block of the sample grid
   /// within radius r of a point q exceeds sd(q) + r; blocks whose bound cannot beat the best sample found so
-  /// far are not sampled. A pruned sample is strictly below the result (the bound carries a 1e-9 m slack for
-  /// rounding), so the result is the same double as a full scan.
+  /// far are not sampled. A pruned sample is strictly below the result (the bound carries a slack far above
+  /// rounding, see slack_at), so the result is the same double as a full scan.
   ///
   /// With `lower` > 0 only a maximum above it is wanted: the search starts from it, and the result is `lower`
   /// when no sample exceeds it (else the exact maximum, as without it).
@@ -269,7 +276,7 @@ struct DrivableArea::Impl {
     auto sample = [&](int i, int j) { return excursion(c + u_at(i) * ax + v_at(j) * ay); };
     // The corners first: a box poking out of the area usually has its farthest sample there.
     double worst = std::max({lower, sample(0, 0), sample(nl, 0), sample(0, nw), sample(nl, nw)});
-    constexpr double kSlack_m = 1e-9;
+    const double slack = std::max(slack_m, slack_at(std::max(std::abs(c.x()), std::abs(c.y())) + hl + hw));
     struct Block {
       int i0, i1, j0, j1;
       double bound;
@@ -280,7 +287,7 @@ struct DrivableArea::Impl {
       const Eigen::Vector2d q = c + uc * ax + vc * ay;
       const double d = point_boundary_distance(q);
       const double sd = inside(q) ? -d : d;
-      return Block{i0, i1, j0, j1, sd + std::sqrt(hu * hu + hv * hv) + kSlack_m};
+      return Block{i0, i1, j0, j1, sd + std::sqrt(hu * hu + hv * hv) + slack};
     };
     // Depth-first, the child with the larger bound first; blocks of at most kLeaf samples are scanned.
     constexpr int kLeaf = 4;
@@ -291,7 +298,7 @@ struct DrivableArea::Impl {
       const Block b = stack[--top];
       if (b.bound <= worst) continue;
       const int ni = b.i1 - b.i0 + 1, nj = b.j1 - b.j0 + 1;
-      if (ni * nj <= kLeaf) {
+      if (static_cast<long long>(ni) * nj <= kLeaf) {
         for (int i = b.i0; i <= b.i1; ++i)
           for (int j = b.j0; j <= b.j1; ++j) worst = std::max(worst, sample(i, j));
         continue;

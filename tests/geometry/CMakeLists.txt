@@ -8,4 +8,6 @@ add_executable(test_geometry
   test_polygon.cpp
   test_rollout.cpp)
 target_link_libraries(test_geometry PRIVATE cf::geometry cf_test_support fcl)
+# The crossing test compares against a reference built from the private sweep primitives.
+target_include_directories(test_geometry PRIVATE ${PROJECT_SOURCE_DIR}/geometry/src)
 gtest_discover_tests(test_geometry)

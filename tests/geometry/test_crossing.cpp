@@ -7,7 +7,9 @@
 #include <optional>
 
 #include "cf/geometry/polygon.hpp"
+#include "internal.hpp"  // geometry/src: the sweep primitives, for the reference
 #include "property.hpp"
+#include "sweep.hpp"
 
 namespace cf::geometry {
 namespace {
@@ -81,14 +83,16 @@ TEST(CrossingProperty, SweepMissesNoThinLine) {
 }
 
 
-// A random curvy rollout: 9 poses over 4 s (speed, heading and lateral drift random), a car-sized footprint.
-Rollout random_rollout(test::Rng& rng) {
+// A random curvy rollout: 9 poses over 4 s (speed, heading and lateral drift random), a car-sized footprint,
+// dense states every `substep_us`, around `origin`.
+Rollout random_rollout(test::Rng& rng, std::int64_t substep_us = 100000, double max_yaw_rate = 0.6,
+                       const Eigen::Vector2d& origin = Eigen::Vector2d::Zero()) {
   std::vector<std::int64_t> t;
   std::vector<Pose2> poses;
   std::vector<double> v;
-  Eigen::Vector2d p(rng.uniform(-20, 20), rng.uniform(-20, 20));
+  Eigen::Vector2d p = origin + Eigen::Vector2d(rng.uniform(-20, 20), rng.uniform(-20, 20));
   double yaw = rng.uniform(-3.1, 3.1);
-  const double speed = rng.uniform(0.0, 25.0), yaw_rate = rng.uniform(-0.6, 0.6);
+  const double speed = rng.uniform(0.0, 25.0), yaw_rate = rng.uniform(-max_yaw_rate, max_yaw_rate);
   for (int k = 0; k <= 8; ++k) {
     t.push_back(k * 500000);
     poses.push_back(Pose2{p, yaw});
@@ -96,14 +100,16 @@ Rollout random_rollout(test::Rng& rng) {
     p += 0.5 * speed * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
     yaw += 0.5 * yaw_rate;
   }
-  return rollout_footprint(t, poses, v, rng.uniform(1.0, 6.0), rng.uniform(0.8, 2.6), rng.uniform(-1.5, 1.5));
+  RolloutOptions ro;
+  ro.substep_us = substep_us;
+  return rollout_footprint(t, poses, v, rng.uniform(1.0, 6.0), rng.uniform(0.8, 2.6), rng.uniform(-1.5, 1.5), ro);
 }
 
 // A random polyline of 1 to 120 points around the rollout's area (some repeated points, some long segments).
-Polyline2 random_line(test::Rng& rng) {
+Polyline2 random_line(test::Rng& rng, const Eigen::Vector2d& origin = Eigen::Vector2d::Zero()) {
   const int n = 1 + static_cast<int>(rng.uniform(0, 120));
   Polyline2 l;
-  Eigen::Vector2d q(rng.uniform(-60, 60), rng.uniform(-60, 60));
+  Eigen::Vector2d q = origin + Eigen::Vector2d(rng.uniform(-60, 60), rng.uniform(-60, 60));
   double dir = rng.uniform(-3.1, 3.1);
   for (int i = 0; i < n; ++i) {
     l.push_back(q);
@@ -114,10 +120,64 @@ Polyline2 random_line(test::Rng& rng) {
   return l;
 }
 
+// The swept first contact without the index and without skipping any interval: every interval whose
+// bounding box meets a segment's is refined against those segments (the algorithm before IndexedPolyline).
+std::optional<std::int64_t> reference_first_contact(const Rollout& r, const Polyline2& line) {
+  const auto& es = r.states;
+  const std::size_t nseg = line.size() == 1 ? 1 : line.size() - 1;
+  auto seg_b = [&](std::size_t i) -> const Eigen::Vector2d& { return line.size() == 1 ? line[0] : line[i + 1]; };
+  if (distance(es[0].box, line) == 0.0) return es[0].t_us;
+  for (std::size_t k = 0; k + 1 < es.size(); ++k) {
+    const OrientedBox &e0 = es[k].box, &e1 = es[k + 1].box;
+    detail::Aabb ia;
+    ia.add_disk(e0.center, detail::half_diagonal(e0));
+    ia.add_disk(e1.center, detail::half_diagonal(e1));
+    std::vector<std::size_t> near;
+    for (std::size_t i = 0; i < nseg; ++i) {
+      detail::Aabb sb;
+      sb.add(line[i]);
+      sb.add(seg_b(i));
+      if (ia.overlaps(sb)) near.push_back(i);
+    }
+    if (near.empty()) continue;
+    auto may_hit = [&](double f0, double f1) {
+      const auto h = detail::swept_hull(detail::lerp_box(e0, e1, f0), detail::lerp_box(e0, e1, f1));
+      for (const std::size_t i : near)
+        if (detail::may_intersect(h, line[i], seg_b(i))) return true;
+      return false;
+    };
+    if (auto t = detail::refine_contact(es[k].t_us, es[k + 1].t_us, may_hit)) return t;
+  }
+  return std::nullopt;
+}
+
+// Property: the indexed swept contact equals the reference on short and long dense steps, fast turns and
+// map-scale coordinates (UTM-like offsets), where the interval skip and its yaw / sagitta terms matter.
+TEST(CrossingProperty, IntervalSkipNeverChangesTheFirstContact) {
+  test::Rng rng(0x5eed0503);
+  int contacts = 0;
+  for (int c = 0; c < 1200; ++c) {
+    const std::int64_t substeps[] = {1000, 10000, 100000, 500000};
+    const std::int64_t sub = substeps[c % 4];
+    const Eigen::Vector2d origin = (c % 3 == 0) ? Eigen::Vector2d(rng.uniform(3e5, 7e5), rng.uniform(4e6, 6e6))
+                                                : Eigen::Vector2d::Zero();
+    const Rollout r = random_rollout(rng, sub, c % 2 ? 3.0 : 0.6, origin);
+    const Polyline2 line = random_line(rng, origin);
+    SCOPED_TRACE("case " + std::to_string(c) + " substep " + std::to_string(sub));
+    const PolylineContact pc = polyline_contact(r, IndexedPolyline(line));
+    ASSERT_EQ(pc.first_contact_us, reference_first_contact(r, line));
+    double min_d = std::numeric_limits<double>::infinity();
+    for (const auto& s : r.states) min_d = std::min(min_d, distance(s.box, line));
+    ASSERT_EQ(pc.min_distance_m, min_d);
+    contacts += pc.first_contact_us.has_value();
+  }
+  EXPECT_GT(contacts, 100);
+}
+
 // Property: the indexed queries return exactly what the plain definitions give: side_of bit for bit, the
 // minimum distance equal to the minimum of distance(state box, line) over the dense states, first_within_us
-// the first state within the distance; and the swept first contact is never later than a 1 ms brute force
-// and at most one 1 ms leaf earlier.
+// the first state within the distance; the swept first contact equals the reference, and is never later
+// than a 1 ms brute force and at most one 1 ms leaf earlier.
 TEST(CrossingProperty, IndexedPolylineMatchesPlainDefinitions) {
   test::Rng rng(0x5eed0502);
   int contacts = 0, near_misses = 0, within = 0;
@@ -144,10 +204,8 @@ TEST(CrossingProperty, IndexedPolylineMatchesPlainDefinitions) {
     if (first_within) ++within;
     ASSERT_EQ(pc.start_left, side_of(line, r.states.front().box.center) > 0.0);
     ASSERT_EQ(pc.centre_crossed, (side_of(line, r.states.back().box.center) > 0.0) != pc.start_left);
-    // The plain overload is the indexed one.
-    const PolylineContact plain = polyline_contact(r, line);
-    ASSERT_EQ(plain.min_distance_m, pc.min_distance_m);
-    ASSERT_EQ(plain.first_contact_us, pc.first_contact_us);
+    // The swept contact equals the unindexed refinement of every interval (no interval skipped).
+    ASSERT_EQ(pc.first_contact_us, reference_first_contact(r, line));
     // Swept contact against a 1 ms brute force over the interpolated boxes.
     std::optional<std::int64_t> brute;
     double brute_min = std::numeric_limits<double>::infinity();

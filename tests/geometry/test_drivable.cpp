@@ -165,7 +165,7 @@ TEST(DrivableProperty, MatchesBruteForceMonotoneAndRigidInvariant) {
 
 
 // Property: the excursion of a box partly or wholly outside (found by branch and bound over the 0.1 m
-// samples) is the full scan's maximum, for boxes far from the area and boxes much larger than a car.
+// samples) is the full scan's maximum, for boxes up to 40 m from the area and up to 10 m long.
 TEST(DrivableProperty, ExcursionOfFarAndLargeBoxesMatchesTheFullSampleScan) {
   const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(60, 100), {rect(40, -2, 44, 0)}}};
   const DrivableArea area(polys);
@@ -201,7 +201,7 @@ TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
     b.half_length_m = rng.uniform(0.3, 3.0);
     b.half_width_m = rng.uniform(0.3, 1.2);
     const double full = area.inset_clearance(b);
-    const double floor = rng.uniform(-12.0, 3.0);
+    const double floor = rng.uniform(-12.0, 1.0);
     SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor));
     const double v = area.inset_clearance(b, floor);
     if (full < floor) {

@@ -51,7 +51,7 @@ struct GeneratedTuple {
 struct SceneTuples {
   std::string scene_id;
   std::vector<GeneratedTuple> tuples;
-  int activated = 0;          ///< counterfactual classes activated
+  int activated = 0;          ///< counterfactual classes instantiated (activated, or forced by all_classes)
   bool fallback_executable = true;  ///< the fallback passed its own checks
   std::string fallback_failures;    ///< comma-separated failing rules of the fallback (empty when it passed)
 };
