@@ -22,6 +22,7 @@ struct SynthArgs {
   std::string net;
   std::string output;
   std::string then_generate;
+  bool all_classes = false;
   synth::SynthOptions opt;
   bool no_pedestrians = false;
   bool no_cyclists = false;
@@ -51,6 +52,10 @@ int run_synth(SynthArgs& a) {
   }
   o.pedestrians = !a.no_pedestrians;
   o.cyclists = !a.no_cyclists;
+  if (a.all_classes && a.then_generate.empty()) {
+    std::cerr << "cfgen synth: --all-classes needs --then-generate\n";
+    return 1;
+  }
 
   std::error_code ec;
   std::filesystem::create_directories(a.output, ec);
@@ -65,6 +70,7 @@ int run_synth(SynthArgs& a) {
   if (!a.then_generate.empty()) {
     core::GeneratorOptions gopt;
     gopt.tool_version = std::string("cfgen ") + CF_VERSION;
+    gopt.all_classes = a.all_classes;
     gen = std::make_unique<core::Generator>(gopt);
     tuples_out = std::make_unique<AtomicFile>(a.then_generate);
   }
@@ -181,6 +187,8 @@ void add_synth_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--no-cyclists", a->no_cyclists, "No cyclist demand");
   sub->add_option("--then-generate", a->then_generate,
                   "Also run the generator on every scene and write tuples to this JSONL file (as `cfgen generate`)");
+  sub->add_flag("--all-classes", a->all_classes,
+                "With --then-generate: instantiate every class in every scene (as `cfgen generate --all-classes`)");
   sub->add_flag("--json", a->json, "Print the summary as JSON on stdout");
   sub->add_flag("-q,--quiet", a->quiet, "No progress and no summary text");
   sub->callback([a, &exit_code] { exit_code = run_synth(*a); });

@@ -90,10 +90,25 @@ TEST_F(CmdSynth, HelpAndErrors) {
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.err.find("none.net.xml: no such network file"), std::string::npos) << missing.err;
 
+  const CmdRun forced = cfgen("synth --net grid --scenes 1 --all-classes -q -o \"" + (dir_ / "f").string() + "\"");
+  EXPECT_EQ(forced.exit_code, 1);
+  EXPECT_NE(forced.err.find("--all-classes needs --then-generate"), std::string::npos) << forced.err;
+
   const CmdRun ego = cfgen("synth --net grid --scenes 1 --ego nobody -q -o \"" + (dir_ / "e").string() + "\"");
   EXPECT_EQ(ego.exit_code, 1);
   EXPECT_NE(ego.err.find("unknown ego id 'nobody'"), std::string::npos) << ego.err;
   EXPECT_TRUE(!fs::exists(dir_ / "e") || fs::is_empty(dir_ / "e"));  // no partial output
+}
+
+// --then-generate --all-classes: every scene gets the reference and all 30 classes, the forced ones counted.
+TEST_F(CmdSynth, ThenGenerateAllClassesForcesEveryClass) {
+  const CmdRun r = cfgen("synth --net grid --seed 11 --scenes 2 --json -q -o \"" + (dir_ / "s").string() +
+                         "\" --then-generate \"" + (dir_ / "s.jsonl").string() + "\" --all-classes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto g = nlohmann::json::parse(r.out).at("generate");
+  EXPECT_EQ(g.at("scenes_read").get<int>(), 2);
+  EXPECT_EQ(g.at("tuples").get<int>(), 2 * 31 - (2 - g.at("reference_tuples").get<int>()));
+  EXPECT_GT(g.at("forced_tuples").get<int>(), 0);
 }
 
 // Every kind of network the command takes: generated spider, a SUMO .net.xml (../shared/data/sumo-grid) and
