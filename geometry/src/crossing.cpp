@@ -12,23 +12,25 @@
 
 namespace cf::geometry {
 
-double side_of(const Polyline2& line, const Eigen::Vector2d& q) {
+namespace {
+/// side_of's scan: segments offered in index order, zero-length ones ignored, the first strict minimum
+/// distance decides the sign.
+struct SideScan {
+  const Eigen::Vector2d& q;
   double best = std::numeric_limits<double>::infinity();
   double sign = 0.0;
-  for (std::size_t i = 0; i + 1 < line.size(); ++i) {
-    const Eigen::Vector2d d = line[i + 1] - line[i];
-    if (d.squaredNorm() == 0.0) continue;
-    const double dist = point_segment_distance(q, line[i], line[i + 1]);
+  void offer(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d d = b - a;
+    if (d.squaredNorm() == 0.0) return;
+    const double dist = point_segment_distance(q, a, b);
     if (dist < best) {
       best = dist;
-      const double c = detail::cross2(d, q - line[i]);
+      const double c = detail::cross2(d, q - a);
       sign = (c > 0.0) - (c < 0.0);
     }
   }
-  return sign == 0.0 ? 0.0 : sign * best;
-}
-
-namespace {
+  double result() const { return sign == 0.0 ? 0.0 : sign * best; }
+};
 
 /// Segments per run of IndexedPolyline::chunk_.
 constexpr std::size_t kChunk = 8;
@@ -71,6 +73,12 @@ double squared_limit(double d) {
 
 }  // namespace
 
+double side_of(const Polyline2& line, const Eigen::Vector2d& q) {
+  SideScan scan{q};
+  for (std::size_t i = 0; i + 1 < line.size(); ++i) scan.offer(line[i], line[i + 1]);
+  return scan.result();
+}
+
 IndexedPolyline::IndexedPolyline(Polyline2 line) : line_(std::move(line)) {
   const std::size_t n = line_.size();
   if (n == 0) return;
@@ -96,27 +104,17 @@ double IndexedPolyline::side_of(const Eigen::Vector2d& q) const {
     const double d2 = distance2(q, chunk_[c]);
     if (d2 < c_d2) c_d2 = d2, c_near = c;
   }
-  double ub = std::numeric_limits<double>::infinity();
-  for (std::size_t i = c_near * kChunk; i < std::min(nseg, (c_near + 1) * kChunk); ++i)
-    if ((line_[i + 1] - line_[i]).squaredNorm() != 0.0) ub = std::min(ub, point_segment_distance(q, line_[i], line_[i + 1]));
-  const double lim2 = squared_limit(ub);
+  SideScan bound{q};
+  for (std::size_t i = c_near * kChunk; i < std::min(nseg, (c_near + 1) * kChunk); ++i) bound.offer(line_[i], line_[i + 1]);
+  const double lim2 = squared_limit(bound.best);
   // Then exactly side_of's scan (index order, first strict minimum) over the segments that can reach it.
-  double best = std::numeric_limits<double>::infinity();
-  double sign = 0.0;
+  SideScan scan{q};
   for (std::size_t c = 0; c < chunk_.size(); ++c) {
     if (distance2(q, chunk_[c]) > lim2) continue;
-    for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i) {
-      const Eigen::Vector2d d = line_[i + 1] - line_[i];
-      if (d.squaredNorm() == 0.0 || distance2(q, seg_[i]) > lim2) continue;
-      const double dist = point_segment_distance(q, line_[i], line_[i + 1]);
-      if (dist < best) {
-        best = dist;
-        const double cr = detail::cross2(d, q - line_[i]);
-        sign = (cr > 0.0) - (cr < 0.0);
-      }
-    }
+    for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i)
+      if (distance2(q, seg_[i]) <= lim2) scan.offer(line_[i], line_[i + 1]);
   }
-  return sign == 0.0 ? 0.0 : sign * best;
+  return scan.result();
 }
 
 PolylineContact polyline_contact(const Rollout& ego, const Polyline2& line) {

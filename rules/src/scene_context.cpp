@@ -76,19 +76,22 @@ Aabb aabb_of(const OrientedBox& box) {
   return a;
 }
 
+namespace {
+/// Whether the ring edge (a, b) flips the crossing-number parity of q (the +x ray from q crosses it).
+bool edge_toggles(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {
+  if ((a.y() > q.y()) == (b.y() > q.y())) return false;
+  const double x = a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
+  return q.x() < x;
+}
+}  // namespace
+
 bool point_in_ring(const Polygon2& ring, const Eigen::Vector2d& q) {
   const auto& v = ring.vertices;
   const std::size_t n = v.size();
   if (n < 3) return false;
   bool inside = false;
-  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
-    const Eigen::Vector2d& a = v[i];
-    const Eigen::Vector2d& b = v[j];
-    if ((a.y() > q.y()) != (b.y() > q.y())) {
-      const double x = a.x() + (q.y() - a.y()) * (b.x() - a.x()) / (b.y() - a.y());
-      if (q.x() < x) inside = !inside;
-    }
-  }
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++)
+    if (edge_toggles(v[i], v[j], q)) inside = !inside;
   return inside;
 }
 
@@ -165,12 +168,7 @@ bool SceneContext::lane_contains(std::size_t lane, const Eigen::Vector2d& q) con
   for (int k = ix.start[static_cast<std::size_t>(b)]; k < ix.start[static_cast<std::size_t>(b) + 1]; ++k) {
     const std::size_t i = static_cast<std::size_t>(ix.edges[static_cast<std::size_t>(k)]);
     const std::size_t j = i == 0 ? n - 1 : i - 1;
-    const Eigen::Vector2d& a = v[i];
-    const Eigen::Vector2d& c = v[j];
-    if ((a.y() > q.y()) != (c.y() > q.y())) {
-      const double x = a.x() + (q.y() - a.y()) * (c.x() - a.x()) / (c.y() - a.y());
-      if (q.x() < x) inside = !inside;
-    }
+    if (edge_toggles(v[i], v[j], q)) inside = !inside;
   }
   return inside;
 }

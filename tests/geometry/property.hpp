@@ -38,13 +38,25 @@ inline std::string repr(const OrientedBox& b) {
          repr(b.half_width_m) + "}";
 }
 
-inline OrientedBox random_box(Rng& r, double range_m, double max_half_m) {
+/// Ranges of random_box's draws, each uniform in [lo, hi).
+struct BoxDraw {
+  double x0, x1, y0, y1;  ///< centre
+  double yaw0, yaw1;
+  double hl0, hl1, hw0, hw1;  ///< half length, half width
+};
+
+/// A random box, drawn in the order centre x, centre y, yaw, half length, half width.
+inline OrientedBox random_box(Rng& r, const BoxDraw& d) {
   OrientedBox b;
-  b.center = {r.uniform(-range_m, range_m), r.uniform(-range_m, range_m)};
-  b.yaw_rad = r.uniform(-3.14159, 3.14159);
-  b.half_length_m = r.uniform(0.05, max_half_m);
-  b.half_width_m = r.uniform(0.05, max_half_m);
+  b.center = {r.uniform(d.x0, d.x1), r.uniform(d.y0, d.y1)};
+  b.yaw_rad = r.uniform(d.yaw0, d.yaw1);
+  b.half_length_m = r.uniform(d.hl0, d.hl1);
+  b.half_width_m = r.uniform(d.hw0, d.hw1);
   return b;
+}
+
+inline OrientedBox random_box(Rng& r, double range_m, double max_half_m) {
+  return random_box(r, BoxDraw{-range_m, range_m, -range_m, range_m, -3.14159, 3.14159, 0.05, max_half_m, 0.05, max_half_m});
 }
 
 }  // namespace cf::geometry::test

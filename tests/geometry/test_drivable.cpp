@@ -73,6 +73,11 @@ Polygon2 corridor(int n, double len_m) {
   return p;
 }
 
+// The corridor with a rectangular island (hole) at x 40..44, the area of the property tests.
+std::vector<PolygonWithHoles2> corridor_with_island(int n) {
+  return {PolygonWithHoles2{corridor(n, 100), {rect(40, -2, 44, 0)}}};
+}
+
 // Brute-force reference: inside test on dense boundary samples of the box plus a linear scan of segments.
 double brute_inset(const std::vector<PolygonWithHoles2>& polys, const OrientedBox& b) {
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segs;
@@ -114,7 +119,7 @@ double brute_inset(const std::vector<PolygonWithHoles2>& polys, const OrientedBo
 // inside a contained box has at least its clearance, so it stays contained for every margin); invariant
 // under a rigid motion of area and box together.
 TEST(DrivableProperty, MatchesBruteForceMonotoneAndRigidInvariant) {
-  const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(120, 100), {rect(40, -2, 44, 0)}}};
+  const std::vector<PolygonWithHoles2> polys = corridor_with_island(120);
   const DrivableArea area(polys);
   ASSERT_EQ(area.polygons().size(), 1u);
   ASSERT_EQ(area.polygons()[0].holes.size(), 1u);
@@ -130,11 +135,7 @@ TEST(DrivableProperty, MatchesBruteForceMonotoneAndRigidInvariant) {
   test::Rng rng(0x5eed0401);
   int inside = 0, outside = 0;
   for (int c = 0; c < 400; ++c) {
-    OrientedBox b;
-    b.center = {rng.uniform(-5, 105), rng.uniform(-9, 9)};
-    b.yaw_rad = rng.uniform(-0.6, 0.6);
-    b.half_length_m = rng.uniform(0.3, 2.5);
-    b.half_width_m = rng.uniform(0.3, 1.2);
+    const OrientedBox b = test::random_box(rng, {-5, 105, -9, 9, -0.6, 0.6, 0.3, 2.5, 0.3, 1.2});
     SCOPED_TRACE("box " + repr(b));
     const double v = area.inset_clearance(b);
     const double ref = brute_inset(polys, b);
@@ -167,16 +168,12 @@ TEST(DrivableProperty, MatchesBruteForceMonotoneAndRigidInvariant) {
 // Property: the excursion of a box partly or wholly outside (found by branch and bound over the 0.1 m
 // samples) is the full scan's maximum, for boxes up to 40 m from the area and up to 10 m long.
 TEST(DrivableProperty, ExcursionOfFarAndLargeBoxesMatchesTheFullSampleScan) {
-  const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(60, 100), {rect(40, -2, 44, 0)}}};
+  const std::vector<PolygonWithHoles2> polys = corridor_with_island(60);
   const DrivableArea area(polys);
   test::Rng rng(0x5eed0402);
   int far = 0, straddling = 0;
   for (int c = 0; c < 120; ++c) {
-    OrientedBox b;
-    b.center = {rng.uniform(-40, 140), rng.uniform(-40, 40)};
-    b.yaw_rad = rng.uniform(-3.1, 3.1);
-    b.half_length_m = rng.uniform(0.3, 5.0);
-    b.half_width_m = rng.uniform(0.3, 1.5);
+    const OrientedBox b = test::random_box(rng, {-40, 140, -40, 40, -3.1, 3.1, 0.3, 5.0, 0.3, 1.5});
     SCOPED_TRACE("box " + repr(b));
     const double ref = brute_inset(polys, b);
     if (ref > 0) continue;
@@ -190,16 +187,12 @@ TEST(DrivableProperty, ExcursionOfFarAndLargeBoxesMatchesTheFullSampleScan) {
 
 // Property: with a floor, the clearance is exact below it and at least the floor otherwise.
 TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
-  const std::vector<PolygonWithHoles2> polys{PolygonWithHoles2{corridor(60, 100), {rect(40, -2, 44, 0)}}};
+  const std::vector<PolygonWithHoles2> polys = corridor_with_island(60);
   const DrivableArea area(polys);
   test::Rng rng(0x5eed0403);
   int exact = 0, floored = 0;
   for (int c = 0; c < 400; ++c) {
-    OrientedBox b;
-    b.center = {rng.uniform(-20, 120), rng.uniform(-20, 20)};
-    b.yaw_rad = rng.uniform(-3.1, 3.1);
-    b.half_length_m = rng.uniform(0.3, 3.0);
-    b.half_width_m = rng.uniform(0.3, 1.2);
+    const OrientedBox b = test::random_box(rng, {-20, 120, -20, 20, -3.1, 3.1, 0.3, 3.0, 0.3, 1.2});
     const double full = area.inset_clearance(b);
     const double floor = rng.uniform(-12.0, 1.0);
     SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor));
