@@ -4,11 +4,13 @@ add_library(cf_rules
   src/sha256.cpp
   src/results_json.cpp
   src/scene_context.cpp
+  src/reactive.cpp
   src/registry.cpp
   src/builtin_rules.cpp
   src/engine.cpp
   src/clearance_rule.cpp
   src/ttc_rule.cpp
+  src/follower_braking_rule.cpp
   src/drivable_area_rule.cpp
   src/solid_boundary_rule.cpp
   src/wrong_way_rule.cpp

@@ -1,16 +1,21 @@
 // traffic.blocked_lane (Algorithm 1 line 22, "the target lane is blocked within 15.0 m and lateral
-// clearance is below 0.60 m"). Target lane: intent.target_lane_id, else the lane the rollout ends in
-// (SceneContext::best_lane_at of the last state). Blockers: static obstacles, and vehicles / cyclists whose
-// speed at t0 is <= blocked_lane.stopped_speed_mps, whose t0 box overlaps the target lane and extends ahead
-// of the reference point: the ego's front-bumper midpoint at the first dense state whose centre is in the
-// target lane (t0 when it never enters it), all in the lane's Frenet frame.
+// clearance is below 0.60 m"). It judges candidates that MOVE INTO ANOTHER LANE: the target lane is
+// intent.target_lane_id, else the lane the rollout ends in (SceneContext::best_lane_at of the last state); the
+// rule applies only when that lane is not the ego's own lane at t0 (the lanes containing the ego centre at t0,
+// continued along successors and predecessors for detail::kOwnLaneChain_m). Obstacles in the ego's own lane are
+// the business of safety.clearance and safety.ttc: standing in a queue behind a stopped car is not "entering a
+// blocked lane". Reference point: the ego's front-bumper midpoint at the first dense state whose centre is in
+// the target lane (the last state when the centre never gets there), in the target lane's Frenet frame.
+// Blockers: static obstacles, and vehicles / cyclists whose speed at t0 is <= blocked_lane.stopped_speed_mps,
+// whose t0 box overlaps the target lane and extends ahead of the reference point.
 //   distance_ahead = max(0, s_min(blocker) - s_front)
 //   lateral clearance = widest free gap in the lane beside the blocker (left or right, between the blocker's
 //                       lateral extent and the lane boundary at the blocker's station) - ego width
 // Evidence records (distance_ahead, lateral clearance) per blocker; blockers with distance_ahead <= range_m
 // are in range. Measured: the minimum lateral clearance in range; fails when < min_lateral_clearance_m.
-// Not applicable when no blocker is in range, when there is no target lane, or when a candidate without an
-// explicit target lane that is moving at t0 comes to a stop short of the nearest blocker (stop, fallback).
+// Not applicable when no blocker is in range, when there is no target lane or it is the ego's own lane, or
+// when a candidate without an explicit target lane that is moving at t0 comes to a stop short of the nearest
+// blocker (the fallback settling onto a route lane behind a parked car).
 
 #include <algorithm>
 #include <cmath>
@@ -49,11 +54,20 @@ class BlockedLaneRule final : public Rule {
       r.detail = "no target lane";
       return r;
     }
+    {
+      std::vector<std::size_t> tmp0;
+      const auto own = geo.lane_chain(detail::state_lanes(ctx, 0, tmp0), detail::kOwnLaneChain_m);
+      if (std::binary_search(own.begin(), own.end(), *target)) {
+        r.ids.push_back(geo.lanes()[*target].id);
+        r.detail = "stays in its own lane " + geo.lanes()[*target].id + " (obstacles there: clearance and TTC)";
+        return r;
+      }
+    }
     const LaneGeo& lg = geo.lanes()[*target];
     const auto& frame = *lg.frame;
     const auto& lane = ctx.scene.map.lanes[lg.lane_index];
-    // Reference: front bumper when the rollout first has its centre in the target lane.
-    std::size_t k_ref = 0;
+    // Reference: front bumper when the rollout first has its centre in the target lane (else the last state).
+    std::size_t k_ref = states.size() - 1;
     std::vector<std::size_t> tmp;
     for (std::size_t k = 0; k < states.size(); ++k) {
       const auto& in = detail::state_lanes(ctx, k, tmp);

@@ -8,6 +8,7 @@ Registry builtin_rules(const Thresholds& t) {
   Registry r;
   r.add(make_clearance_rule(t.clearance));
   r.add(make_ttc_rule(t.ttc));
+  r.add(make_follower_braking_rule(t.reactive));
   r.add(make_drivable_area_rule(t.drivable_area));
   r.add(make_solid_boundary_rule(t.solid_boundary));
   r.add(make_wrong_way_rule(t.wrong_way));

@@ -2,10 +2,14 @@
 // the ego footprint and any vehicle, pedestrian or cyclist over the dense rollout must be at least
 // thresholds.clearance.min_clearance_m. A swept contact (overlap found between dense states) with ANY agent,
 // static obstacles included, sets the measured clearance to 0, which always fails (the threshold is > 0).
+// Reactive followers (reactive.hpp) are measured on their per-candidate tracks. Every contact is classified
+// as nuPlan classifies collisions; with reactive.enabled = 0 (pure log replay) stopped-ego and rear contacts
+// are not the ego's fault, so those agents are left out and the check is repeated without them.
 
 #include <algorithm>
 #include <cmath>
 
+#include "cf/rules/reactive.hpp"
 #include "cf/rules/registry.hpp"
 #include "rule_util.hpp"
 
@@ -27,14 +31,16 @@ std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
 // a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
 // field is empty.
 bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const SceneContext& geo, bool dynamic,
-                 std::vector<char>& mask) {
+                 const std::vector<char>& excluded, std::vector<char>& mask) {
   const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
   const std::size_t n = field.size();
   if (n == 0) return false;
   std::vector<double> lower(n, detail::kInf);
-  std::size_t best = 0;
+  std::size_t best = n;
+  auto agent_of = [&](std::size_t i) { return dynamic ? geo.dynamic_agent(i) : geo.static_agent(i); };
   for (std::size_t i = 0; i < n; ++i) {
-    const auto& w = geo.agent_window_aabbs(dynamic ? geo.dynamic_agent(i) : geo.static_agent(i));
+    if (excluded[agent_of(i)]) continue;
+    const auto& w = geo.agent_window_aabbs(agent_of(i));
     // lower[i] = min_j of the window distances. The window with the smallest squared gap goes first; a window
     // whose squared gap exceeds lower^2 (1 + 1e-10) has a distance (hypot, within an ulp) above the current
     // minimum, so skipping it cannot change the minimum (a plain minimum: the order does not matter).
@@ -68,8 +74,9 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
       }
     }
     lower[i] = li;
-    if (lower[i] < lower[best]) best = i;
+    if (best == n || lower[i] < lower[best]) best = i;
   }
+  if (best == n) return false;  // every track excluded
   // upper = the minimum over the states of the exact distance to the best track. A plain minimum does not
   // depend on the visiting order, so the state with the smallest lower bound (centre distance minus both
   // bounding radii) goes first, and states whose bound exceeds the minimum so far by more than any rounding
@@ -99,9 +106,88 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
   }
   mask.assign(n, 0);
   // The slack only absorbs rounding between the AABB and the exact box distance.
-  for (std::size_t i = 0; i < n; ++i) mask[i] = lower[i] <= upper + cf::geometry::tolerance::kCoincident_m ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i)
+    mask[i] = !excluded[agent_of(i)] && lower[i] <= upper + cf::geometry::tolerance::kCoincident_m ? 1 : 0;
   mask[best] = 1;
   return true;
+}
+
+/// The agent's box and speed at time t (linear interpolation between the dense states around t).
+struct AgentAt {
+  cf::geometry::OrientedBox box;
+  double speed_mps = 0.0;
+};
+AgentAt track_at(const cf::geometry::BoxTrack& tr, std::int64_t t_us, std::int64_t substep_us) {
+  const std::size_t k = std::min(detail::track_index(t_us, substep_us), tr.boxes.size() - 1);
+  const std::size_t k1 = std::min(k + 1, tr.boxes.size() - 1);
+  const double u = k1 == k ? 0.0 : static_cast<double>(t_us - static_cast<std::int64_t>(k) * substep_us) / static_cast<double>(substep_us);
+  AgentAt a;
+  a.box = tr.boxes[k];
+  a.box.center = (1.0 - u) * tr.boxes[k].center + u * tr.boxes[k1].center;
+  a.box.yaw_rad = tr.boxes[k].yaw_rad + u * wrap_angle(tr.boxes[k1].yaw_rad - tr.boxes[k].yaw_rad);
+  a.speed_mps = (1.0 - u) * tr.velocity_mps[k].norm() + u * tr.velocity_mps[k1].norm();
+  return a;
+}
+
+/// nuPlan's collision classes (nuplan-devkit, planning/metrics/utils/collision_utils.py): stopped ego, stopped
+/// track, the other agent behind the ego's reference point (rear), the ego's front edge touching it (front),
+/// otherwise lateral.
+std::string contact_type(const CheckContext& ctx, const cf::geometry::BoxTrack& other, std::int64_t t_us) {
+  const double stopped = ctx.thresholds.reactive.stopped_speed_mps;
+  const auto& states = ctx.rollout.states;
+  cf::geometry::BoxTrack ego;
+  for (const auto& st : states) {
+    ego.boxes.push_back(st.box);
+    const auto [c, s] = cf::geometry::cos_sin(st.box.yaw_rad);
+    ego.velocity_mps.push_back(st.speed_mps * Eigen::Vector2d(c, s));
+  }
+  const AgentAt e = track_at(ego, t_us, ctx.rollout.substep_us);
+  const AgentAt a = track_at(other, t_us, ctx.rollout.substep_us);
+  if (e.speed_mps <= stopped) return "stopped_ego";
+  if (a.speed_mps <= stopped) return "stopped_track";
+  const Eigen::Vector2d ex = e.box.axis_x();
+  const Eigen::Vector2d ref = e.box.center - ctx.scene.ego.footprint.ref_to_center_m * ex;
+  if ((a.box.center - ref).dot(ex) < 0.0) return "active_rear";
+  cf::geometry::OrientedBox front = e.box;  // the front edge as a box of zero length
+  front.center = e.box.center + e.box.half_length_m * ex;
+  front.half_length_m = 0.0;
+  if (cf::geometry::overlaps(front, a.box)) return "active_front";
+  return "active_lateral";
+}
+
+/// One evaluation of the clearance over the scene's logged tracks (less `excluded` and the reactive ones)
+/// and the reactive tracks.
+struct Evaluation {
+  double min_distance_m = detail::kInf;
+  int closest_agent = -1;  ///< into geo.agents(), dynamic agents only
+  std::optional<std::int64_t> contact_us;
+  int contact_agent = -1;
+  std::vector<char> dyn_mask, stat_mask;
+  bool dyn_any = false;
+};
+
+Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_windows, const std::vector<char>& excluded) {
+  const SceneContext& geo = ctx.geo;
+  Evaluation ev;
+  ev.dyn_any = broad_phase(ctx.rollout, ego_windows, geo, true, excluded, ev.dyn_mask);
+  const bool stat_any = broad_phase(ctx.rollout, ego_windows, geo, false, excluded, ev.stat_mask);
+  auto take = [&](const ClearanceResult& c, auto agent_of, bool dynamic) {
+    if (dynamic && c.track >= 0 && c.min_distance_m < ev.min_distance_m) {
+      ev.min_distance_m = c.min_distance_m;
+      ev.closest_agent = static_cast<int>(agent_of(static_cast<std::size_t>(c.track)));
+    }
+    if (c.first_contact_us && (!ev.contact_us || *c.first_contact_us < *ev.contact_us)) {
+      ev.contact_us = c.first_contact_us;
+      ev.contact_agent = static_cast<int>(agent_of(static_cast<std::size_t>(c.contact_track)));
+    }
+  };
+  if (ev.dyn_any) take(geo.dynamic_field().clearance(ctx.rollout, &ev.dyn_mask), [&](std::size_t i) { return geo.dynamic_agent(i); }, true);
+  if (const auto* field = ctx.overlay ? ctx.overlay->field() : nullptr) {
+    const auto& tracks = ctx.overlay->tracks();
+    take(field->clearance(ctx.rollout), [&](std::size_t i) { return tracks[i].agent; }, true);
+  }
+  if (stat_any) take(geo.static_field().clearance(ctx.rollout, &ev.stat_mask), [&](std::size_t i) { return geo.static_agent(i); }, false);
+  return ev;
 }
 
 class ClearanceRule final : public Rule {
@@ -117,44 +203,68 @@ class ClearanceRule final : public Rule {
       return r;
     }
     const auto ego_windows = ego_window_aabbs(ctx.rollout, geo);
-    std::vector<char> dyn_mask, stat_mask;
-    const bool dyn_any = broad_phase(ctx.rollout, ego_windows, geo, true, dyn_mask);
-    const bool stat_any = broad_phase(ctx.rollout, ego_windows, geo, false, stat_mask);
-    const ClearanceResult dyn = dyn_any ? geo.dynamic_field().clearance(ctx.rollout, &dyn_mask) : ClearanceResult{};
-    const ClearanceResult stat = stat_any ? geo.static_field().clearance(ctx.rollout, &stat_mask) : ClearanceResult{};
-    r.measured = dyn.min_distance_m;
-    std::optional<std::int64_t> contact_us;
+    // Reactive followers are measured on their overlay tracks, not on their logs.
+    std::vector<char> excluded(geo.agents().size(), 0);
+    if (ctx.overlay)
+      for (const auto& rt : ctx.overlay->tracks()) excluded[rt.agent] = 1;
+    const bool log_replay = ctx.thresholds.reactive.enabled == 0;
+    std::vector<RuleResult::Contact> ignored;
+    Evaluation ev;
+    for (;;) {
+      ev = evaluate(ctx, ego_windows, excluded);
+      if (!ev.contact_us) break;
+      const auto ci = static_cast<std::size_t>(ev.contact_agent);
+      const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(ci) : nullptr;
+      RuleResult::Contact c;
+      c.agent_id = geo.agents()[ci].id;
+      c.t_us = *ev.contact_us;
+      c.type = contact_type(ctx, rt ? rt->track : geo.agent_track(ci), c.t_us);
+      c.reactive = rt != nullptr;
+      c.at_fault = !(log_replay && (c.type == "stopped_ego" || c.type == "active_rear"));
+      if (c.at_fault) {
+        r.contacts.push_back(std::move(c));
+        break;
+      }
+      excluded[ci] = 1;  // not the ego's fault under log replay: leave this agent out and look again
+      ignored.push_back(std::move(c));
+    }
+    for (auto& c : ignored) r.contacts.push_back(std::move(c));
+    r.measured = ev.min_distance_m;
     std::string contact_id;
-    if (dyn.first_contact_us) {
-      contact_us = dyn.first_contact_us;
-      contact_id = geo.agents()[geo.dynamic_agent(static_cast<std::size_t>(dyn.contact_track))].id;
+    if (ev.contact_us) {
+      r.measured = 0.0;
+      contact_id = geo.agents()[static_cast<std::size_t>(ev.contact_agent)].id;
+      r.ids.push_back(contact_id);
     }
-    if (stat.first_contact_us && (!contact_us || *stat.first_contact_us < *contact_us)) {
-      contact_us = stat.first_contact_us;
-      contact_id = geo.agents()[geo.static_agent(static_cast<std::size_t>(stat.contact_track))].id;
-    }
-    if (contact_us) r.measured = 0.0;
-    if (!contact_id.empty()) r.ids.push_back(contact_id);
-    if (dyn.track >= 0) {
-      const std::string& closest = geo.agents()[geo.dynamic_agent(static_cast<std::size_t>(dyn.track))].id;
+    if (ev.closest_agent >= 0) {
+      const std::string& closest = geo.agents()[static_cast<std::size_t>(ev.closest_agent)].id;
       if (std::find(r.ids.begin(), r.ids.end(), closest) == r.ids.end()) r.ids.push_back(closest);
     }
+    std::string ignored_text;
+    for (const auto& c : r.contacts)
+      if (!c.at_fault) ignored_text += "; ignored " + c.type + " contact with " + c.agent_id + " (log replay)";
     if (!detail::clearance_fails(r.measured, ctx.thresholds)) {
       r.verdict = Verdict::kPass;
-      r.detail = dyn.track >= 0 ? "closest dynamic agent " + r.ids.front() : "no dynamic agents";
+      r.detail = (ev.closest_agent >= 0 ? "closest dynamic agent " + r.ids.front() : std::string("no dynamic agents")) + ignored_text;
       return r;
     }
     r.verdict = Verdict::kFail;
     // First dense time the clearance drops below the threshold: the minimum over a rollout prefix is
-    // monotone in the prefix length, so bisect on it.
-    std::optional<std::int64_t> first = contact_us;
-    if (dyn.min_distance_m < thr) {
-      const std::size_t lo = geo.dynamic_field().first_prefix_below(ctx.rollout, thr, &dyn_mask);
+    // monotone in the prefix length, so bisect on it (per field; the earliest wins).
+    std::optional<std::int64_t> first = ev.contact_us;
+    auto first_below = [&](const cf::geometry::ObstacleField& field, const std::vector<char>* mask) {
+      const std::size_t lo = field.first_prefix_below(ctx.rollout, thr, mask);
+      if (lo == 0) return;
       const std::int64_t t_dist = ctx.rollout.states[lo - 1].t_us;
       if (!first || t_dist < *first) first = t_dist;
-    }
+    };
+    if (ev.dyn_any) first_below(geo.dynamic_field(), &ev.dyn_mask);
+    if (ctx.overlay && ctx.overlay->field()) first_below(*ctx.overlay->field(), nullptr);
     r.first_violation_us = first;
-    r.detail = contact_us ? "contact with " + contact_id : "too close to " + r.ids.front();
+    r.detail = (ev.contact_us ? "contact with " + contact_id + " (" + r.contacts.front().type +
+                                    (r.contacts.front().reactive ? ", reactive follower" : "") + ")"
+                              : "too close to " + r.ids.front()) +
+               ignored_text;
     return r;
   }
 };

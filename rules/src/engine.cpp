@@ -5,6 +5,7 @@
 #include <exception>
 #include <stdexcept>
 
+#include "cf/rules/reactive.hpp"
 #include "rule_util.hpp"
 
 namespace cf::rules {
@@ -69,7 +70,8 @@ CheckReport RuleEngine::check(const SceneContext& geo, const cf::scene::Scene& s
     throw std::invalid_argument("RuleEngine::check: SceneContext built with a different rollout grid");
   const cf::geometry::Rollout ro_ego = rollout(scene, ego_ref_trajectory);
   const StateLanes lanes(geo, ro_ego);
-  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_, &lanes};
+  const AgentOverlay overlay = geo.followers().empty() ? AgentOverlay{} : simulate_followers(geo, ro_ego, thresholds_);
+  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_, &lanes, &overlay};
   CheckReport report;
   report.executable = true;
   for (const auto& rule : registry_.rules()) {
@@ -102,6 +104,7 @@ double decision_threshold(std::string_view rule, const Thresholds& t) {
   if (rule == kBlockedLane) return t.blocked_lane.min_lateral_clearance_m;
   if (rule == kPedestrianConflict) return t.pedestrian_conflict.max_speed_mps;
   if (rule == kRouteConsistency) return t.route.max_heading_deviation_rad;
+  if (rule == kFollowerBraking) return t.reactive.max_follower_decel_mps2;
   return 0.0;
 }
 
@@ -121,6 +124,7 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
   else if (rule == kStopLine) fails = stop_line_fails(m, t);
   else if (rule == kPedestrianConflict) fails = pedestrian_fails(m, t);
   else if (rule == kRouteConsistency) fails = route_fails(m, t);
+  else if (rule == kFollowerBraking) fails = follower_braking_fails(m, t);
   else return recorded.verdict;
   return fails ? Verdict::kFail : Verdict::kPass;
 }

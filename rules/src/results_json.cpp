@@ -35,7 +35,24 @@ void append_result_json(std::string& s, const RuleResult& r) {
     append_number(s, r.evidence[i].second);
     s.push_back(']');
   }
-  s.append("]}");
+  s.push_back(']');
+  if (!r.contacts.empty()) {  // only safety.clearance with a contact has them
+    s.append(",\"contacts\":[");
+    for (std::size_t i = 0; i < r.contacts.size(); ++i) {
+      const auto& c = r.contacts[i];
+      if (i) s.push_back(',');
+      s.append("{\"agent\":");
+      append_json_string(s, c.agent_id);
+      s.append(",\"t_us\":").append(std::to_string(c.t_us));
+      s.append(",\"type\":");
+      append_json_string(s, c.type);
+      s.append(",\"reactive\":").append(c.reactive ? "true" : "false");
+      s.append(",\"at_fault\":").append(c.at_fault ? "true" : "false");
+      s.push_back('}');
+    }
+    s.push_back(']');
+  }
+  s.push_back('}');
 }
 
 std::string result_json(const RuleResult& r) {

@@ -25,8 +25,14 @@ inline constexpr std::string_view kStopLine = "traffic.stop_line";
 inline constexpr std::string_view kBlockedLane = "traffic.blocked_lane";
 inline constexpr std::string_view kPedestrianConflict = "vru.pedestrian_conflict";
 inline constexpr std::string_view kRouteConsistency = "route.consistency";
+inline constexpr std::string_view kFollowerBraking = "safety.follower_braking";
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// How far (lane length) the ego's own lane is followed along successors and predecessors when rules ask
+/// whether something is "in the ego's lane" (safety.ttc's exclusion, traffic.blocked_lane's target lane):
+/// 100 m covers 4 s at 25 m/s. Not in the paper.
+inline constexpr double kOwnLaneChain_m = 100.0;
 
 // Verdicts of applicable rules from their measured value (see docs/rules.md for the comparators).
 inline bool clearance_fails(double measured_m, const Thresholds& t) { return measured_m < t.clearance.min_clearance_m; }
@@ -41,6 +47,9 @@ inline bool stop_line_fails(double measured_m, const Thresholds& t) {
 }
 inline bool pedestrian_fails(double measured_mps, const Thresholds& t) {
   return measured_mps > t.pedestrian_conflict.max_speed_mps;
+}
+inline bool follower_braking_fails(double measured_mps2, const Thresholds& t) {
+  return measured_mps2 > t.reactive.max_follower_decel_mps2;
 }
 inline bool route_fails(double measured_rad, const Thresholds& t) {
   return measured_rad > t.route.max_heading_deviation_rad;

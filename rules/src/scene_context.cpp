@@ -142,9 +142,42 @@ SceneContext::~SceneContext() = default;
 const BoxTrack& SceneContext::agent_track(std::size_t i) const { return tracks_.at(i); }
 
 std::optional<std::size_t> SceneContext::lane_by_id(const std::string& id) const {
-  for (std::size_t i = 0; i < lanes_.size(); ++i)
-    if (lanes_[i].id == id) return i;
+  // lane_order_: lane indices sorted by (id, index); the first match is the lowest index with that id.
+  const auto it = std::lower_bound(lane_order_.begin(), lane_order_.end(), id,
+                                   [&](std::size_t i, const std::string& key) { return lanes_[i].id < key; });
+  if (it != lane_order_.end() && lanes_[*it].id == id) return *it;
   return std::nullopt;
+}
+
+std::vector<std::size_t> SceneContext::lane_chain(const std::vector<std::size_t>& lanes, double max_length_m) const {
+  // Shortest walk along successors and predecessors (Bellman-Ford style relaxation; lane graphs of a scene
+  // are small): reaching lane j through lane l costs l's centreline length, except from the start lanes,
+  // whose own length does not count (the ego can be anywhere on them). Lanes reached within the limit.
+  std::vector<double> dist(lanes_.size(), detail::kInf);
+  std::vector<char> start(lanes_.size(), 0);
+  std::vector<std::size_t> queue;
+  for (const std::size_t l : lanes)
+    if (l < lanes_.size() && !start[l]) {
+      start[l] = 1;
+      dist[l] = 0.0;
+      queue.push_back(l);
+    }
+  for (std::size_t qi = 0; qi < queue.size(); ++qi) {
+    const std::size_t l = queue[qi];
+    const double step = start[l] ? 0.0 : (lanes_[l].frame ? lanes_[l].frame->length_m() : 0.0);
+    const double next = dist[l] + step;
+    if (next > max_length_m) continue;
+    for (const auto* nb : {&lanes_[l].successors, &lanes_[l].predecessors})
+      for (const std::size_t j : *nb)
+        if (next < dist[j]) {
+          dist[j] = next;
+          queue.push_back(j);  // re-expanded with the shorter distance
+        }
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t l = 0; l < lanes_.size(); ++l)
+    if (dist[l] <= max_length_m) out.push_back(l);
+  return out;
 }
 
 namespace {
@@ -359,6 +392,30 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
     }
   }
   c.build_lane_grid();
+  c.lane_order_.resize(c.lanes_.size());
+  for (std::size_t li = 0; li < c.lanes_.size(); ++li) c.lane_order_[li] = li;
+  std::sort(c.lane_order_.begin(), c.lane_order_.end(), [&](std::size_t a, std::size_t b) {
+    return c.lanes_[a].id < c.lanes_[b].id || (c.lanes_[a].id == c.lanes_[b].id && a < b);
+  });
+  for (std::size_t li = 0; li < scene.map.lanes.size(); ++li) {
+    const auto& lane = scene.map.lanes[li];
+    for (const auto& id : lane.successors)
+      if (const auto j = c.lane_by_id(id)) c.lanes_[li].successors.push_back(*j);
+    for (const auto& id : lane.predecessors)
+      if (const auto j = c.lane_by_id(id)) c.lanes_[li].predecessors.push_back(*j);
+  }
+
+  if (!scene.ego.history.empty()) {
+    const auto& cur = scene.ego.current();
+    const auto& fp = scene.ego.footprint;
+    const auto [cy, sy] = cf::geometry::cos_sin(cur.pose.yaw_rad);
+    OrientedBox ego_box;
+    ego_box.center = cur.pose.position + fp.ref_to_center_m * Eigen::Vector2d(cy, sy);
+    ego_box.yaw_rad = cur.pose.yaw_rad;
+    ego_box.half_length_m = 0.5 * fp.length_m;
+    ego_box.half_width_m = 0.5 * fp.width_m;
+    c.followers_ = find_followers(c, ego_box, cur.speed_mps, t);
+  }
 
   // Stop lines.
   for (std::size_t si = 0; si < scene.map.stop_lines.size(); ++si) {

@@ -3,13 +3,17 @@
 // thresholds.ttc.step_s up to thresholds.ttc.projection_horizon_s; the first overlap time is the TTC
 // (cf::geometry::time_to_collision). The minimum over samples and agents must be >= min_ttc_s.
 // Relevant agents: all, except an agent BEHIND the ego (ego-frame x < 0) in the ego's own lane (a lane
-// containing the ego centre at t0 that is not a lane the candidate moves into). Lanes the candidate moves
+// containing the ego centre at t0 that is not a lane the candidate moves into, continued along successors and
+// predecessors for kOwnLaneChain_m: the same physical lane across lane seams). Lanes the candidate moves
 // into (intent.target_lane_id and every lane the rollout samples enter) keep vehicles approaching from behind.
+// No TTC is taken at a sample where the ego stands (|v| <= ttc.stationary_speed_mps): a standing ego drives
+// into no one. Reactive followers (reactive.hpp) are projected from their per-candidate states.
 
 #include <algorithm>
 #include <cmath>
 
 #include "cf/geometry/obstacles.hpp"
+#include "cf/rules/reactive.hpp"
 #include "cf/rules/registry.hpp"
 #include "rule_util.hpp"
 
@@ -52,6 +56,12 @@ class TtcRule final : public Rule {
     std::vector<std::size_t> own;
     for (const std::size_t li : origin)
       if (std::find(entered.begin(), entered.end(), li) == entered.end()) own.push_back(li);
+    if (!own.empty()) {
+      std::vector<std::size_t> chain = geo.lane_chain(own, detail::kOwnLaneChain_m);
+      own.clear();
+      for (const std::size_t li : chain)
+        if (std::find(entered.begin(), entered.end(), li) == entered.end()) own.push_back(li);
+    }
     const bool ego_in_no_lane = origin.empty();
 
     // Bounding radius per agent, memoised on the box extents (hypot is costly and the extents of a track
@@ -70,6 +80,7 @@ class TtcRule final : public Rule {
     std::optional<std::int64_t> first;
     for (const auto& s : states) {
       if (s.t_us % geo.sample_us() != 0) continue;
+      if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
       const OrientedBox& e = s.box;
       const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
       const Eigen::Vector2d ex(ce, se);
@@ -77,7 +88,8 @@ class TtcRule final : public Rule {
       const double re = std::hypot(e.half_length_m, e.half_width_m);
       const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
       for (std::size_t i = 0; i < geo.agents().size(); ++i) {
-        const auto& track = geo.agent_track(i);
+        const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(i) : nullptr;
+        const auto& track = rt ? rt->track : geo.agent_track(i);
         const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
         const Eigen::Vector2d vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
         const Eigen::Vector2d rel = b.center - e.center;

@@ -16,11 +16,12 @@ class NamedRule final : public Rule {
   std::string name_;
 };
 
-TEST(Registry, BuiltinRulesAreTheEightPaperChecksAndRouteConsistencyInNameOrder) {
+TEST(Registry, BuiltinRulesAreThePaperChecksRouteConsistencyAndFollowerBrakingInNameOrder) {
   const Registry r = builtin_rules(Thresholds{});
-  const std::vector<std::string> expected = {"map.drivable_area",    "map.solid_boundary", "route.consistency",
-                                             "safety.clearance",     "safety.ttc",         "traffic.blocked_lane",
-                                             "traffic.stop_line",    "traffic.wrong_way",  "vru.pedestrian_conflict"};
+  const std::vector<std::string> expected = {"map.drivable_area",    "map.solid_boundary",      "route.consistency",
+                                             "safety.clearance",     "safety.follower_braking", "safety.ttc",
+                                             "traffic.blocked_lane", "traffic.stop_line",       "traffic.wrong_way",
+                                             "vru.pedestrian_conflict"};
   EXPECT_EQ(r.names(), expected);
 }
 
@@ -37,10 +38,10 @@ TEST(Registry, SelectsByNameAndPrefix) {
   const Registry r = builtin_rules(Thresholds{});
   auto s = r.select({"safety.", "traffic.stop_line"});
   ASSERT_TRUE(s.ok());
-  EXPECT_EQ(s->names(), (std::vector<std::string>{"safety.clearance", "safety.ttc", "traffic.stop_line"}));
+  EXPECT_EQ(s->names(), (std::vector<std::string>{"safety.clearance", "safety.follower_braking", "safety.ttc", "traffic.stop_line"}));
   auto all = r.select({});
   ASSERT_TRUE(all.ok());
-  EXPECT_EQ(all->size(), 9u);
+  EXPECT_EQ(all->size(), 10u);
   // A prefix must end in '.', a partial name is not a prefix.
   EXPECT_FALSE(r.select({"safety"}).ok());
   EXPECT_FALSE(r.select({"traffic.stop"}).ok());

@@ -37,9 +37,10 @@ TEST(Thresholds, SchemaDefaultsEqualStructDefaults) {
       EXPECT_EQ(fdef.at("default").get<double>(), canonical[group][key].get<double>());
       EXPECT_TRUE(fdef.contains("description"));
       EXPECT_TRUE(fdef.contains("unit"));
-      // Integer fields are the microsecond ones; the canonical writer prints 15.0 as 15, so only check that way.
-      const bool is_us = key.size() > 3 && key.compare(key.size() - 3, 3, "_us") == 0;
-      EXPECT_EQ(fdef.at("type").get<std::string>(), is_us ? "integer" : "number");
+      // Integer fields are the microsecond ones and the on/off switches; the canonical writer prints 15.0 as 15,
+      // so only check that way.
+      const bool is_int = (key.size() > 3 && key.compare(key.size() - 3, 3, "_us") == 0) || key == "enabled";
+      EXPECT_EQ(fdef.at("type").get<std::string>(), is_int ? "integer" : "number");
       EXPECT_TRUE(canonical[group][key].is_number());
     }
   }
@@ -83,7 +84,7 @@ TEST(Thresholds, SchemaMinimaAreEnforcedByTheLoader) {
         EXPECT_EQ(bad.diagnostics()[0].field, "/" + group + "/" + key);
       }
       if (fdef.contains("exclusiveMinimum")) EXPECT_FALSE(try_value(fdef["exclusiveMinimum"].get<double>()).ok());
-      if (fdef.contains("maximum")) EXPECT_FALSE(try_value(fdef["maximum"].get<double>() + 0.5).ok());
+      if (fdef.contains("maximum")) EXPECT_FALSE(try_value(fdef["maximum"].get<double>() + (is_int ? 1.0 : 0.5)).ok());
     }
   }
 }

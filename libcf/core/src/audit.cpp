@@ -250,8 +250,11 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
   t.line = line;
   if (auto s = get_string(c, j, "", "format"); s && *s != "cfgen.tuple")
     c.error("/format", "expected \"cfgen.tuple\", got \"" + *s + "\"");
-  if (!j["version"].is_number_integer() || j["version"].get<std::int64_t>() != 1)
-    c.error("/version", "unsupported tuple format version " + j["version"].dump() + " (this tool reads version 1)");
+  // Version 2 (reactive followers, safety.follower_braking, traffic.blocked_lane only for lane-entering
+  // candidates, the fallback search) changed what some fields mean; version 1 records are still read and
+  // re-derived from their own measurements.
+  if (!j["version"].is_number_integer() || (j["version"].get<std::int64_t>() != 1 && j["version"].get<std::int64_t>() != 2))
+    c.error("/version", "unsupported tuple format version " + j["version"].dump() + " (this tool reads versions 1 and 2)");
   if (auto s = get_string(c, j, "", "tuple_id")) t.tuple_id = *s;
   if (auto s = get_string(c, j, "", "scene_id")) t.scene_id = *s;
   if (auto s = get_string(c, j, "", "thresholds_digest")) t.thresholds_digest = *s;

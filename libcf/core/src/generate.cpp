@@ -3,6 +3,7 @@
 #include "cf/core/generate.hpp"
 
 #include <charconv>
+#include <optional>
 #include <cmath>
 #include <string_view>
 #include <stdexcept>
@@ -230,18 +231,37 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
   const std::string tail = ",\"thresholds_digest\":" + json_string(digest_) + ",\"tool_version\":" +
                            json_string(options_.tool_version) + "}";
 
-  // The conservative fallback, shared by every rejected tuple of the scene, checked once.
-  const Fallback fallback = build_fallback(cues, options_.planner);
-  const Candidate& fb = fallback.candidate;
-  const Checked fb_checked = check(fb.trajectory, fb.intent);
-  out.fallback_executable = fb_checked.report.executable;
-  {
-    const auto f = failed_rules(fb_checked.report.results);
-    for (std::size_t i = 0; i < f.size(); ++i) out.fallback_failures += (i ? "," : "") + f[i];
+  // The conservative fallback, shared by every rejected tuple of the scene: the first option of the search
+  // (fallback.hpp) that passes every rule; when none does, the paper's nearest safe stop, marked unsafe.
+  const std::vector<Fallback> fb_options = fallback_options(cues, options_.planner);
+  std::size_t kept = 0;
+  std::optional<Checked> fb_first;
+  std::optional<Checked> fb_kept;
+  for (std::size_t i = 0; i < fb_options.size(); ++i) {
+    Checked c = check(fb_options[i].candidate.trajectory, fb_options[i].candidate.intent);
+    const bool ok = c.report.executable;
+    if (i == 0) fb_first = c;
+    if (ok) {
+      kept = i;
+      fb_kept = std::move(c);
+      break;
+    }
   }
-  const std::string fallback_block = "{\"executable\":" + std::string(fb_checked.report.executable ? "true" : "false") +
-                                     ",\"note\":" + json_string(fb.note + "; stops for " + fallback.stop_reason) +
-                                     ",\"rules\":" + rules::results_json(fb_checked.report.results) + "}";
+  if (!fb_kept) fb_kept = std::move(fb_first);
+  const Fallback& fallback = fb_options[kept];
+  const Candidate& fb = fallback.candidate;
+  const Checked& fb_checked = *fb_kept;
+  out.fallback_executable = fb_checked.report.executable;
+  out.fallback_option = to_string(fallback.option);
+  const std::vector<std::string> fb_failed = failed_rules(fb_checked.report.results);
+  for (std::size_t i = 0; i < fb_failed.size(); ++i) out.fallback_failures += (i ? "," : "") + fb_failed[i];
+  std::string fallback_block = "{\"executable\":" + std::string(fb_checked.report.executable ? "true" : "false") +
+                               ",\"option\":" + json_string(out.fallback_option) + ",\"options_tried\":" +
+                               std::to_string(fb_checked.report.executable ? kept + 1 : fb_options.size()) +
+                               ",\"failing_rules\":[";
+  for (std::size_t i = 0; i < fb_failed.size(); ++i) fallback_block += (i ? "," : "") + json_string(fb_failed[i]);
+  fallback_block += "],\"note\":" + json_string(fb.note + "; stops for " + fallback.stop_reason) +
+                    ",\"rules\":" + rules::results_json(fb_checked.report.results) + "}";
 
   int index = 0;
   auto emit = [&](const InstructionClass& cls, const Candidate& cand, const Checked& c, bool reference,
@@ -253,12 +273,13 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
     t.executable = reference || c.report.executable;
     t.fallback_used = !t.executable;
     t.failed_rules = failed_rules(c.report.results);
+    if (t.fallback_used) t.fallback_failed_rules = fb_failed;
     const Target8& tgt = t.fallback_used ? fb_checked.target : c.target;
     // Appended piece by piece into one buffer (no temporaries); the text is the same as concatenating
     // json_string / format_number results.
     std::string j;
     j.reserve(common.size() + tail.size() + (t.fallback_used ? fallback_block.size() : 0) + 8192);
-    j += "{\"format\":\"cfgen.tuple\",\"version\":1,\"tuple_id\":";
+    j += "{\"format\":\"cfgen.tuple\",\"version\":2,\"tuple_id\":";
     append_json_string(j, sc.id + "#" + std::to_string(index) + ":" + t.class_id);
     j += common;
     j += ",\"instruction\":{\"text\":";
@@ -287,6 +308,7 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
     append_numbers_json(j, tgt.yaw);
     j += t.executable ? ",\"executable\":true" : ",\"executable\":false";
     j += t.fallback_used ? ",\"fallback_used\":true" : ",\"fallback_used\":false";
+    if (t.fallback_used) j += fb_checked.report.executable ? ",\"fallback_safe\":true" : ",\"fallback_safe\":false";
     j += ",\"activation\":";
     append_json_string(j, activation);
     j += ",\"candidate\":{\"path\":";
@@ -363,9 +385,19 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
 void GenerateSummary::add(const SceneTuples& s) {
   ++scenes_read;
   if (!s.fallback_executable) ++fallback_failed_scenes;
+  if (!s.fallback_option.empty()) ++fallback_options_kept[s.fallback_option];
   for (const auto& t : s.tuples) {
     ++tuples;
-    if (t.reference) ++reference_tuples;
+    if (t.reference) {
+      ++reference_tuples;
+      if (!t.failed_rules.empty()) ++experts_flagged;
+      for (const auto& r : t.failed_rules) ++expert_rule_failures[r];
+    }
+    if (t.fallback_used) {
+      ++rejected_tuples;
+      if (!t.fallback_failed_rules.empty()) ++unsafe_fallback_tuples;
+      for (const auto& r : t.fallback_failed_rules) ++unsafe_fallback_rules[r];
+    }
     if (t.forced) ++forced_tuples;
     if (t.executable) ++executable;
     ++per_class[t.class_id];
@@ -392,6 +424,12 @@ std::string GenerateSummary::to_json() const {
          ",\"forced_tuples\":" + std::to_string(forced_tuples) + ",\"executable\":" + std::to_string(executable) +
          ",\"executable_ratio\":" + format_number(executable_ratio()) +
          ",\"fallback_failed_scenes\":" + std::to_string(fallback_failed_scenes) +
+         ",\"experts_flagged\":" + std::to_string(experts_flagged) +
+         ",\"expert_rule_failures\":" + map_json(expert_rule_failures) +
+         ",\"rejected_tuples\":" + std::to_string(rejected_tuples) +
+         ",\"unsafe_fallback_tuples\":" + std::to_string(unsafe_fallback_tuples) +
+         ",\"unsafe_fallback_rules\":" + map_json(unsafe_fallback_rules) +
+         ",\"fallback_options_kept\":" + map_json(fallback_options_kept) +
          ",\"per_class\":" + map_json(per_class) + ",\"per_class_executable\":" + map_json(per_class_exec) +
          ",\"rule_failures\":" + map_json(rule_failures) + "}";
 }

@@ -136,6 +136,12 @@ s = base_scene("clearance_static_contact"); s["agents"] = [agent("cone", "static
 case(R, "static_contact", "drives into a cone: static obstacles count for contact", s, straight(0, 0, 10),
      {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9,
       "first_violation_us": int(round((29.75 - REF_TO_FRONT) / 10 * 1e6)), "first_violation_tolerance_us": 2000})
+# Reactive follower vs log replay: the logged follower keeps 10 m/s and would drive into the stopping ego.
+s = base_scene("clearance_reactive"); s["agents"] = [agent("follower", "vehicle", -1.4 - 20.0 - 2.25, 0.0, 0.0, 10.0)]
+case(R, "reactive_follower", "ego stops at 4 m/s^2, follower 20 m behind reacts (IDM): no contact", s, braking(0, 10, 4),
+     {"verdict": "pass"})
+case(R, "log_replay_rear_contact", "the same under log replay: the follower's rear contact is not the ego's fault", s,
+     braking(0, 10, 4), {"verdict": "pass"}, thresholds={"reactive": {"enabled": 0}})
 # A cyclist crossing at 50 m/s overlaps the ego only for t in (1.212, 1.288) s: between the 1.0/1.5 s samples and
 # between the 1.2/1.3 s dense states, where it is 0.6 m away. Only the swept test catches it.
 s = base_scene("clearance_tunnelling")
@@ -173,6 +179,107 @@ case(R, "lane_change_rear", "car approaching from behind in the target lane coun
      {"verdict": "fail", "first_violation_us": 1000000}, intent={"target_lane_id": "l2"})
 s = base_scene("ttc_na")
 case(R, "not_applicable", "no agents", s, straight(0, 0, 10), {"verdict": "not_applicable"})
+# A standing ego drives into no one: a car coming the wrong way down l1 would meet it after 0.9 s, but no TTC
+# is taken while the ego stands (clearance judges the contact).
+s = base_scene("ttc_stationary", ego_v=0.0); s["agents"] = [agent("oncoming", "vehicle", 15.0, 0.0, math.pi, 10.0)]
+case(R, "stationary_ego", "the ego stands; an oncoming car's projection crosses it", s, straight(0, 0, 0),
+     {"verdict": "pass", "measured": None, "first_violation_us": None})
+s = base_scene("ttc_moving_oncoming", ego_v=0.5); s["agents"] = [agent("oncoming", "vehicle", 15.0, 0.0, math.pi, 10.0)]
+case(R, "creeping_ego", "the same at 0.5 m/s: TTC counts", s, straight(0, 0, 0.5),
+     {"verdict": "fail", "first_violation_us": 0})
+
+# ---------------------------------------------------------------- safety.follower_braking (4.05 m/s^2)
+# A follower in l1 behind the ego (logged: constant speed) reacts with IDM once the ego is in its corridor
+# ahead (here from t0) and can only be slower than its log. follower_braking() below is an independent
+# re-implementation of docs/rules.md "Reactive followers" for this straight-road layout, giving the expected
+# measurement.
+R = "safety.follower_braking"
+IDM = dict(s0=1.0, T=1.5, a=1.0, b=2.0, delta=4.0)
+
+
+def idm_accel(v, v0, gap, lead_v, T):
+    free = 1.0 - (v / v0) ** IDM["delta"]
+    if gap is None:
+        return IDM["a"] * free
+    s_star = IDM["s0"] + max(0.0, v * T + v * (v - lead_v) / (2.0 * math.sqrt(IDM["a"] * IDM["b"])))
+    g = max(gap, IDM["s0"])
+    return IDM["a"] * (free - (s_star / g) ** 2)
+
+
+def follower_braking(traj, f_front0, v_f):
+    """Ego on y = 0 (reference point, centre 1 m ahead, half length 2.4), follower on y = 0 with its front bumper
+    at f_front0 at t0, logged at constant v_f. Returns the strongest ego-induced deceleration (0 when none)."""
+    dt = 0.1
+    n = len(traj["t_us"])
+    s_log = [v_f * k * dt for k in range(n)]
+    v_log = [v_f] * n
+    x_c0 = f_front0 - 2.25
+    ego_c = [p[0] + 1.0 for p in traj["poses"]]
+    ego_v = traj["speed_mps"]
+    def lead(k, s):  # (ahead, gap, lead speed)
+        s_rear = ego_c[k] - 2.4 - x_c0
+        s_front = ego_c[k] + 2.4 - x_c0
+        if not s_front > s:
+            return False, 0.0, 0.0
+        return True, s_rear - (s + 2.25), ego_v[k]
+    k0 = next(k for k in range(n) if lead(k, s_log[k])[0])
+    vmax = [0.0] * n
+    for k in range(n - 1, -1, -1):
+        vmax[k] = max(v_log[k], vmax[k + 1] if k + 1 < n else 0.0)
+    desired = lambda k: max(1.0, 1.3 * vmax[k])
+    s, v = s_log[k0], v_log[k0]
+    T = IDM["T"]
+    if k0 == 0 and v > 0.1:
+        _, g0, lv0 = lead(0, s)
+        free0 = 1.0 - (v / desired(0)) ** IDM["delta"]
+        closing = v * (v - lv0) / (2.0 * math.sqrt(IDM["a"] * IDM["b"]))
+        T = min(max((max(g0, IDM["s0"]) * math.sqrt(max(0.0, free0)) - IDM["s0"] - closing) / v, 0.0), IDM["T"])
+    worst = 0.0
+    for k in range(k0, n - 1):
+        ahead, gap, lv = lead(k, s)
+        a = idm_accel(v, desired(k), gap if ahead else None, lv, T)
+        vn = max(0.0, v + a * dt)
+        sn = s + 0.5 * (v + vn) * dt
+        if sn >= s_log[k + 1] - 1e-6:
+            sn, vn = s_log[k + 1], min(vn, v_log[k + 1])
+        elif ahead:
+            worst = max(worst, -(vn - v) / dt)
+        s, v = sn, vn
+    return worst
+
+
+def follower_scene(name, gap, v):
+    # ego rear bumper at x = -1.4; the follower's front bumper `gap` behind it
+    s = base_scene("follow_" + name, ego_v=v)
+    s["agents"] = [agent("follower", "vehicle", -1.4 - gap - 2.25, 0.0, 0.0, v)]
+    return s
+
+
+def follower_case(nm, desc, gap, v, traj, verdict, thresholds=None):
+    m = follower_braking(traj, -1.4 - gap, v)
+    exp = {"verdict": verdict, "measured": m, "tolerance": 1e-6}
+    if verdict == "pass":
+        exp["first_violation_us"] = None
+    case(R, nm, desc + " (expected %.3f m/s^2)" % m, follower_scene(nm, gap, v), traj, exp, thresholds=thresholds)
+    return m
+
+
+m_pass = follower_case("pass", "10 m/s, follower 20 m behind, ego stops at 3 m/s^2", 20.0, 10.0, braking(0, 10, 3), "pass")
+assert 0.0 < m_pass < 4.05, m_pass
+m_fail = follower_case("fail", "15 m/s, follower 10 m behind, ego brakes at 8 m/s^2", 10.0, 15.0, braking(0, 15, 8), "fail")
+assert m_fail > 4.05, m_fail
+m_b = follower_braking(braking(0, 12, 5), -1.4 - 15.0, 12.0)
+follower_case("just_inside", "bound set 0.01 above the measured value", 15.0, 12.0, braking(0, 12, 5), "pass",
+              thresholds={"reactive": {"max_follower_decel_mps2": round(m_b + 0.01, 6)}})
+follower_case("just_outside", "bound set 0.01 below the measured value", 15.0, 12.0, braking(0, 12, 5), "fail",
+              thresholds={"reactive": {"max_follower_decel_mps2": round(m_b - 0.01, 6)}})
+case(R, "keeps_speed", "the ego keeps 10 m/s with the follower 20 m behind: nothing reacts",
+     follower_scene("keep", 20.0, 10.0), straight(0, 0, 10), {"verdict": "not_applicable"})
+case(R, "close_follower_expert", "a follower 0.6 s behind at 15 m/s, the ego keeps its speed: its demonstrated "
+     "headway asks nothing of it", follower_scene("close", 9.0, 15.0), straight(0, 0, 15), {"verdict": "not_applicable"})
+case(R, "log_replay", "pure log replay: nothing reacts", follower_scene("replay", 10.0, 15.0), braking(0, 15, 8),
+     {"verdict": "not_applicable"}, thresholds={"reactive": {"enabled": 0}})
+case(R, "not_applicable", "no follower", base_scene("follow_na"), braking(0, 10, 2), {"verdict": "not_applicable"})
 
 # ---------------------------------------------------------------- map.drivable_area (0.20 m)
 R = "map.drivable_area"
@@ -304,26 +411,61 @@ case(R, "not_applicable", "red line in l1 only; ego passes it in l2", s, straigh
      {"verdict": "not_applicable"})
 
 # ---------------------------------------------------------------- traffic.blocked_lane (15 m, 0.60 m)
+# The rule judges candidates that enter another lane (docs/rules.md): here the intent's target lane l2, which
+# the standing ego never reaches, so the reference is its front bumper at the last state (x = 3.4) projected
+# on l2. Obstacles in the ego's own lane l1 are clearance's and TTC's business: not applicable.
 R = "traffic.blocked_lane"
 def parked(aid, rear_x, y):
     return agent(aid, "vehicle", rear_x + 2.25, y, 0.0, 0.0)
 stay = straight(0.0, 0.0, 0.0)
+to_l2 = {"target_lane_id": "l2"}
 for d, verdict, nm in ((14.9, "fail", "just_inside"), (15.1, "not_applicable", "just_outside")):
-    s = base_scene("blocked_" + nm, ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + d, 0.0)]
+    s = base_scene("blocked_" + nm, ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + d, 3.5)]
     exp = {"verdict": verdict}
     if verdict == "fail":
         exp.update({"measured": 1.75 - 0.9 - 2.0, "tolerance": 1e-6, "first_violation_us": 0})
-    case(R, nm, "parked car in the middle of l1, %.1f m ahead" % d, s, stay, exp)
-s = base_scene("blocked_fail", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 5.0, 0.0)]
-case(R, "fail", "parked car 5 m ahead in l1", s, stay,
-     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6, "first_violation_us": 0})
-s = base_scene("blocked_pass", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 5.0, -1.75 - 0.9 + 0.3)]
-case(R, "pass", "car parked on the shoulder, 0.3 m into l1: 1.2 m clearance", s, stay,
-     {"verdict": "pass", "measured": 1.2, "tolerance": 1e-6, "first_violation_us": None})
+    case(R, nm, "target lane l2: parked car in its middle, %.1f m ahead" % d, s, stay, exp, intent=to_l2)
+s = base_scene("blocked_fail", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 5.0, 3.5)]
+case(R, "fail", "target lane l2: parked car 5 m ahead", s, stay,
+     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6, "first_violation_us": 0}, intent=to_l2)
+s = base_scene("blocked_pass", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 5.0, 5.25 + 0.9 - 0.3)]
+case(R, "pass", "target lane l2: car parked beyond its left line, 0.3 m into l2: 1.2 m clearance", s, stay,
+     {"verdict": "pass", "measured": 1.2, "tolerance": 1e-6, "first_violation_us": None}, intent=to_l2)
 s = base_scene("blocked_intent", ego_v=0.0); s["agents"] = [parked("parked", REF_TO_FRONT + 10.0, 3.5)]
 case(R, "intent_target", "target lane l2 (intent) blocked 10 m ahead", s, stay,
-     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6}, intent={"target_lane_id": "l2"})
-case(R, "not_applicable", "no blockers", base_scene("blocked_na", ego_v=0.0), stay, {"verdict": "not_applicable"})
+     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6}, intent=to_l2)
+# Entering l2 with a lane change: "blocked within 15 m" is measured from where the centre enters l2.
+def change_left(t):
+    # 10 m/s along x; lateral quintic from y = 0 to y = 3.5 over 0..3 s, then straight.
+    u = min(t / 3.0, 1.0)
+    y = 3.5 * (10 * u**3 - 15 * u**4 + 6 * u**5)
+    return (10.0 * t, y, 0.0, 10.0)
+lc = traj_from(change_left)
+# The centre (reference + 1 m) crosses y = 1.75 (l2's right edge) at u = 0.5, t = 1.5 s: front bumper at x = 18.4.
+s = base_scene("blocked_entry_far", ego_v=10.0); s["agents"] = [parked("parked", 18.4 + 14.0, 3.5)]
+case(R, "lane_change_blocked_ahead_of_entry", "lane change into l2, parked car 14 m ahead of the entry point", s, lc,
+     {"verdict": "fail", "measured": -1.15, "tolerance": 1e-6, "first_violation_us": 0})
+s = base_scene("blocked_entry_behind", ego_v=10.0); s["agents"] = [parked("parked", -20.0, 3.5)]
+case(R, "lane_change_blocker_behind", "lane change into l2, the parked car is behind the ego", s, lc,
+     {"verdict": "not_applicable"})
+s = base_scene("blocked_own_queue", ego_v=0.0); s["agents"] = [parked("queue", REF_TO_FRONT + 2.5, 0.0)]
+case(R, "own_lane_queue", "standing in a queue behind a stopped car in its own lane l1: not this rule's business", s, stay,
+     {"verdict": "not_applicable"})
+# Own lane across a seam: l1 is split at x = 20 into l1a -> l1b; a stopped car in l1b and the ego ending in l1b.
+s = base_scene("blocked_own_seam", ego_x=10.0, ego_v=5.0); s["agents"] = [parked("queue", 30.0, 0.0)]
+l1 = s["map"]["lanes"][0]
+l1a = copy.deepcopy(l1); l1b = copy.deepcopy(l1)
+for ln, (x0, x1) in ((l1a, (-50.0, 20.0)), (l1b, (20.0, 150.0))):
+    ln["centerline"] = [[x0, 0.0], [x1, 0.0]]
+    ln["left"]["polyline"] = [[x0, 1.75], [x1, 1.75]]
+    ln["right"]["polyline"] = [[x0, -1.75], [x1, -1.75]]
+l1a["id"], l1b["id"] = "l1a", "l1b"
+l1a["successors"] = ["l1b"]; l1b["predecessors"] = ["l1a"]
+s["map"]["lanes"] = [l1a, l1b] + s["map"]["lanes"][1:]
+s["map"]["lanes"][2]["right_neighbor"] = {"lane_id": "l1a", "same_direction": True}
+case(R, "own_lane_successor", "ends in the successor l1b of its own lane behind a stopped car: still its own lane", s,
+     braking(10.0, 5.0, 1.0), {"verdict": "not_applicable"})
+case(R, "not_applicable", "no blockers", base_scene("blocked_na", ego_v=0.0), stay, {"verdict": "not_applicable"}, intent=to_l2)
 
 # ---------------------------------------------------------------- vru.pedestrian_conflict (0.50 m/s)
 R = "vru.pedestrian_conflict"

@@ -44,8 +44,9 @@ std::shared_ptr<const Rule> make_stop_line_rule(const StopLineConfig& c);
 std::shared_ptr<const Rule> make_blocked_lane_rule(const BlockedLaneConfig& c);
 std::shared_ptr<const Rule> make_pedestrian_conflict_rule(const PedestrianConflictConfig& c);
 std::shared_ptr<const Rule> make_route_consistency_rule(const RouteConfig& c);
+std::shared_ptr<const Rule> make_follower_braking_rule(const ReactiveConfig& c);
 
-/// All nine built-in rules.
+/// All ten built-in rules (the paper's checks, route.consistency and safety.follower_braking).
 Registry builtin_rules(const Thresholds& t);
 
 }  // namespace cf::rules

@@ -16,6 +16,7 @@
 namespace cf::rules {
 
 class SceneContext;
+class AgentOverlay;
 
 enum class Verdict { kPass, kFail, kNotApplicable };
 
@@ -41,6 +42,15 @@ struct RuleResult {
   /// docs/rules.md). traffic.blocked_lane: one (distance_ahead_m, lateral_clearance_m) pair per blocker
   /// ahead in the target lane, in any range.
   std::vector<std::pair<double, double>> evidence;
+  /// safety.clearance: the first contact with an agent, classified as nuPlan classifies collisions.
+  struct Contact {
+    std::string agent_id;
+    std::int64_t t_us = 0;
+    std::string type;       ///< "stopped_ego", "stopped_track", "active_rear", "active_front", "active_lateral"
+    bool reactive = false;  ///< the agent was a reactive follower (its motion differed from its log)
+    bool at_fault = true;   ///< counted against the ego (always with reactive followers; see docs/rules.md)
+  };
+  std::vector<Contact> contacts;  ///< counted contact first, then ignored ones (log replay), at most one per agent
 };
 
 /// What the candidate intends to do, as far as the rules need to know.
@@ -84,6 +94,8 @@ struct CheckContext {
   /// Lanes at the dense state centres (memo shared by the rules of one check), or nullptr: then rules call
   /// geo.lanes_at themselves (same result).
   const StateLanes* state_lanes = nullptr;
+  /// Reactive followers' tracks for this candidate (reactive.hpp), or nullptr: then every agent keeps its log.
+  const AgentOverlay* overlay = nullptr;
 };
 
 /// A check. Stateless: `check` is const and thread-safe; it never reads files, prints or touches globals.

@@ -14,6 +14,7 @@
 #include "cf/geometry/drivable.hpp"
 #include "cf/geometry/frenet.hpp"
 #include "cf/geometry/obstacles.hpp"
+#include "cf/rules/reactive.hpp"
 #include "cf/rules/thresholds.hpp"
 #include "cf/scene/scene.hpp"
 
@@ -44,6 +45,8 @@ struct LaneGeo {
   std::optional<cf::geometry::FrenetFrame> frame;  ///< nullopt for a degenerate centreline
   Polygon2 area;
   Aabb box;
+  std::vector<std::size_t> successors;    ///< indices into SceneContext::lanes() (ids not in the map are dropped)
+  std::vector<std::size_t> predecessors;  ///< likewise
 };
 
 /// A lane boundary whose crossing is forbidden from at least one side.
@@ -130,6 +133,13 @@ class SceneContext {
   /// match either way); ties broken by lane id. nullopt when q is in no lane.
   std::optional<std::size_t> best_lane_at(const Eigen::Vector2d& q, double yaw_rad) const;
 
+  /// `lanes` (indices into lanes()) plus every lane reachable from them along successors and predecessors
+  /// within `max_length_m` of lane length (lane seams: the same physical lane continued), ascending.
+  std::vector<std::size_t> lane_chain(const std::vector<std::size_t>& lanes, double max_length_m) const;
+
+  /// Vehicles and cyclists that follow the ego at t0 (reactive.hpp); empty with reactive.enabled = 0.
+  const std::vector<FollowerGeo>& followers() const { return followers_; }
+
   const std::vector<BoundaryGeo>& boundaries() const { return boundaries_; }
   const std::vector<StopLineGeo>& stop_lines() const { return stop_lines_; }
   const std::vector<VruZone>& vru_zones() const { return vru_zones_; }
@@ -152,6 +162,7 @@ class SceneContext {
   std::optional<cf::geometry::FrenetFrame> route_frame_;
   std::string route_error_;
   std::vector<LaneGeo> lanes_;
+  std::vector<std::size_t> lane_order_;  ///< lanes_ indices sorted by (id, index), for lane_by_id
   /// Per lane area: its ring edges bucketed by y, so that the crossing-number test of lanes_at only visits
   /// the edges whose y-range can contain the query (the result is the same as point_in_ring's).
   struct RingIndex {
@@ -175,6 +186,7 @@ class SceneContext {
   LaneGrid lane_grid_;
   void build_lane_grid();
   std::vector<BoundaryGeo> boundaries_;
+  std::vector<FollowerGeo> followers_;
   std::vector<StopLineGeo> stop_lines_;
   std::vector<VruZone> vru_zones_;
 };

@@ -34,6 +34,9 @@ struct TtcConfig {
   double projection_horizon_s = 4.0;    ///< how far ahead each projection looks; not in the paper, structural.
                                         ///< No overlap within it = infinite TTC; rederive is exact for
                                         ///< min_ttc_s <= projection_horizon_s.
+  double stationary_speed_mps = 0.05;   ///< no TTC is taken at a sample where |ego speed| <= this (a standing ego
+                                        ///< cannot drive into anyone; nuPlan's stopped-speed threshold 0.05 m/s),
+                                        ///< structural
 };
 
 /// map.drivable_area: footprint inside the drivable area shrunk by a margin.
@@ -97,6 +100,28 @@ struct RouteConfig {
                                           ///< where the ego is); not in the paper, structural
 };
 
+/// Reactive followers (safety.clearance, safety.ttc, safety.follower_braking): a vehicle or cyclist that follows
+/// the ego (behind it at t0, heading within follower_max_heading_diff_rad) keeps its logged motion until the
+/// candidate ego enters its path corridor ahead of it; from then on it follows IDM along its logged path behind
+/// the ego and can only be slower than its log. IDM parameters: nuPlan's IDM agents (s0 = 1.0 m, T = 1.5 s,
+/// a = 1.0 m/s^2, b = 2.0 m/s^2, exponent 4; 0.1 s steps = the rollout sub-step). Not in the paper (Algorithm 1
+/// rolls the ego out against logged agents); see docs/rules.md.
+struct ReactiveConfig {
+  std::int64_t enabled = 1;              ///< 1: reactive followers; 0: pure log replay, where (as in nuPlan's at-fault
+                                         ///< rules) stopped-ego and rear contacts do not count against the ego.
+                                         ///< Structural
+  double max_follower_decel_mps2 = 4.05; ///< safety.follower_braking fails when a follower has to brake harder than
+                                         ///< this because of the ego (NAVSIM/nuPlan comfort bound -4.05 m/s^2)
+  double idm_min_gap_m = 1.0;            ///< IDM s0 (nuPlan), structural
+  double idm_headway_s = 1.5;            ///< IDM T (nuPlan), structural
+  double idm_accel_mps2 = 1.0;           ///< IDM a (nuPlan), structural
+  double idm_decel_mps2 = 2.0;           ///< IDM b (nuPlan), structural
+  double idm_exponent = 4.0;             ///< IDM delta (nuPlan), structural
+  double follower_max_heading_diff_rad = std::numbers::pi / 4.0;  ///< a follower's heading at t0 is within this of
+                                         ///< the ego's (45 deg; cfgen's choice), structural
+  double stopped_speed_mps = 0.05;       ///< contact classes: "stopped" at or below this (nuPlan 0.05 m/s), structural
+};
+
 /// All thresholds of the rule engine. Recorded (as JSON plus digest) with every output.
 struct Thresholds {
   RolloutConfig rollout;
@@ -109,6 +134,7 @@ struct Thresholds {
   BlockedLaneConfig blocked_lane;
   PedestrianConflictConfig pedestrian_conflict;
   RouteConfig route;
+  ReactiveConfig reactive;
 };
 
 }  // namespace cf::rules

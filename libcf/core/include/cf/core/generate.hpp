@@ -45,6 +45,8 @@ struct GeneratedTuple {
   bool executable = false;
   bool fallback_used = false;
   std::vector<std::string> failed_rules;  ///< rules that failed on the candidate (rule-name order)
+  /// With fallback_used: the rules the fallback target fails (empty when the fallback is safe).
+  std::vector<std::string> fallback_failed_rules;
 };
 
 /// All tuples of one scene, in a fixed order: reference first, then activated classes in library order.
@@ -52,8 +54,9 @@ struct SceneTuples {
   std::string scene_id;
   std::vector<GeneratedTuple> tuples;
   int activated = 0;          ///< counterfactual classes instantiated (activated, or forced by all_classes)
-  bool fallback_executable = true;  ///< the fallback passed its own checks
+  bool fallback_executable = true;  ///< the kept fallback option passed its own checks ("fallback_safe")
   std::string fallback_failures;    ///< comma-separated failing rules of the fallback (empty when it passed)
+  std::string fallback_option;      ///< the kept option (fallback.hpp), e.g. "nearest_safe_stop"
 };
 
 /// Thread-safe: `run` may be called concurrently on different scenes.
@@ -81,6 +84,12 @@ struct GenerateSummary {
   std::int64_t forced_tuples = 0;  ///< counterfactuals whose class the cues did not activate (`all_classes`)
   std::int64_t executable = 0;
   std::int64_t fallback_failed_scenes = 0;
+  std::int64_t experts_flagged = 0;           ///< reference tuples with at least one failing rule
+  std::int64_t rejected_tuples = 0;           ///< non-executable tuples (they carry the fallback target)
+  std::int64_t unsafe_fallback_tuples = 0;    ///< rejected tuples whose fallback target fails a rule
+  std::map<std::string, std::int64_t> expert_rule_failures;    ///< reference tuples failing each rule
+  std::map<std::string, std::int64_t> unsafe_fallback_rules;   ///< unsafe fallbacks (tuples) failing each rule
+  std::map<std::string, std::int64_t> fallback_options_kept;   ///< scenes per kept fallback option
   std::map<std::string, std::int64_t> per_class;        ///< tuples per class id
   std::map<std::string, std::int64_t> per_class_exec;   ///< executable tuples per class id
   std::map<std::string, std::int64_t> rule_failures;    ///< candidates failing each rule

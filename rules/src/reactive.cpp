@@ -1,0 +1,240 @@
+// Reactive followers (see reactive.hpp and docs/rules.md, "Reactive followers").
+
+#include "cf/rules/reactive.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cf/rules/scene_context.hpp"
+#include "rule_util.hpp"
+
+namespace cf::rules {
+
+namespace {
+
+using cf::geometry::BoxTrack;
+using cf::geometry::OrientedBox;
+using cf::scene::AgentClass;
+
+/// How far the logged path is extended straight ahead of its last point, so that an ego standing beyond
+/// the end of the follower's logged motion is still seen ahead of it (IDM's desired gap at 20 m/s towards a
+/// standing leader is about 30 m + 140 m dynamic term; 150 m covers the relevant part).
+constexpr double kPathExtension_m = 150.0;
+
+/// IDM's desired speed of a follower, as a multiple of the fastest its log still drives (cfgen's choice): its
+/// free-road term is then positive at the logged speed (1 - (1/1.3)^4 = 0.65), so a follower at a normal gap
+/// keeps exactly to its log, and only an ego that closes the gap below about 1.24 s* slows it.
+constexpr double kDesiredSpeedFactor = 1.3;
+
+/// A reactive arc length within this of the logged one counts as on the log (IDM in exact balance rounds either
+/// way).
+constexpr double kOnLog_m = 1e-6;
+
+/// Extends the corridor's bounding box by the box's half diagonal.
+void add_point(FollowerGeo& f, const Eigen::Vector2d& p, double r) {
+  f.box_min = f.box_min.cwiseMin(p - Eigen::Vector2d(r, r));
+  f.box_max = f.box_max.cwiseMax(p + Eigen::Vector2d(r, r));
+}
+
+/// Builds the follower's path from its dense centres; nullopt when the path is degenerate.
+std::optional<FollowerGeo> make_follower(const BoxTrack& track, std::size_t agent, std::size_t dyn_track) {
+  const auto& boxes = track.boxes;
+  if (boxes.empty()) return std::nullopt;
+  Polyline2 line;
+  std::vector<double> s_log;
+  s_log.reserve(boxes.size());
+  double s = 0.0;
+  for (const auto& b : boxes) {
+    if (line.empty()) {
+      line.push_back(b.center);
+    } else if ((b.center - line.back()).norm() > 1e-6) {  // FrenetFrame's distinct-vertex rule (dedupe_polyline)
+      s += (b.center - line.back()).norm();
+      line.push_back(b.center);
+    }
+    s_log.push_back(s);
+  }
+  // Straight extension along the last direction of travel (the last heading when the agent never moved).
+  Eigen::Vector2d dir;
+  if (line.size() >= 2) {
+    dir = (line.back() - line[line.size() - 2]).normalized();
+  } else {
+    const auto [c, sn] = cf::geometry::cos_sin(boxes.back().yaw_rad);
+    dir = Eigen::Vector2d(c, sn);
+  }
+  line.push_back(line.back() + kPathExtension_m * dir);
+  FollowerGeo f{agent, dyn_track, cf::geometry::FrenetFrame(line), std::move(s_log), {}, 0.0, 0.0, {}, {}};
+  f.v_log.reserve(boxes.size());
+  for (const auto& v : track.velocity_mps) f.v_log.push_back(v.norm());
+  f.half_length_m = boxes.front().half_length_m;
+  f.half_width_m = boxes.front().half_width_m;
+  f.box_min = f.box_max = line.front();
+  for (const auto& p : line) add_point(f, p, f.half_width_m);
+  return f;
+}
+
+/// Where the ego box stands relative to a follower at arc length s_f: whether it is in the corridor ahead of
+/// the follower, the bumper-to-bumper gap along the path and the ego's speed along the path.
+struct Lead {
+  bool ahead = false;
+  double gap_m = 0.0;
+  double speed_mps = 0.0;
+};
+
+Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f) {
+  Lead l;
+  const auto corners = ego.corners();
+  Eigen::Vector2d lo = corners[0], hi = corners[0];
+  for (const auto& p : corners) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  if (hi.x() < f.box_min.x() || lo.x() > f.box_max.x() || hi.y() < f.box_min.y() || lo.y() > f.box_max.y()) return l;
+  double s_min = detail::kInf, s_max = -detail::kInf, d_min = detail::kInf, d_max = -detail::kInf;
+  for (const auto& p : corners) {
+    const auto fp = f.path.project(p);
+    s_min = std::min(s_min, fp.s_m);
+    s_max = std::max(s_max, fp.s_m);
+    d_min = std::min(d_min, fp.d_m);
+    d_max = std::max(d_max, fp.d_m);
+  }
+  // In the corridor: the box spans some of the strip |d| <= half width; ahead: some of it is beyond the
+  // follower's centre (an ego beside the follower is "ahead" with a gap <= 0).
+  if (!(d_max >= -f.half_width_m && d_min <= f.half_width_m) || !(s_max > s_f)) return l;
+  l.ahead = true;
+  l.gap_m = s_min - (s_f + f.half_length_m);
+  const double h = f.path.heading_at(std::clamp(0.5 * (s_min + s_max), 0.0, f.path.length_m()));
+  l.speed_mps = ego_speed * std::cos(ego.yaw_rad - h);
+  return l;
+}
+
+/// Logged heading at arc length s (interpolated between the dense states around s).
+double logged_yaw_at(const FollowerGeo& f, const BoxTrack& log, double s) {
+  const auto& sl = f.s_log;
+  const auto it = std::upper_bound(sl.begin(), sl.end(), s);
+  const std::size_t j = it == sl.begin() ? 0 : static_cast<std::size_t>(it - sl.begin()) - 1;
+  if (j + 1 >= sl.size() || !(sl[j + 1] > sl[j])) return log.boxes[j].yaw_rad;
+  const double u = (s - sl[j]) / (sl[j + 1] - sl[j]);
+  const double y0 = log.boxes[j].yaw_rad;
+  return y0 + u * wrap_angle(log.boxes[j + 1].yaw_rad - y0);
+}
+
+/// Runs one follower; nullopt when its motion stays exactly as logged.
+std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& log, const cf::geometry::Rollout& ego,
+                                          const Thresholds& t, std::size_t agent) {
+  const auto& rc = t.reactive;
+  const std::size_t n = std::min(ego.states.size(), f.s_log.size());
+  const double dt = static_cast<double>(ego.substep_us) * 1e-6;
+  // Trigger: the first state at which the ego is in the corridor ahead of the logged follower.
+  std::size_t k0 = n;
+  for (std::size_t k = 0; k < n && k0 == n; ++k)
+    if (ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, f.s_log[k]).ahead) k0 = k;
+  if (k0 + 1 >= n) return std::nullopt;
+  // Desired speed: kDesiredSpeedFactor times the fastest the log is still going to drive (at least 1 m/s), so
+  // that IDM's free-road term never holds the follower back by itself (at v = v0 IDM brakes behind any leader);
+  // the log caps it instead.
+  std::vector<double> v_max_rest(n);
+  for (std::size_t k = n; k-- > 0;) v_max_rest[k] = std::max(f.v_log[k], k + 1 < n ? v_max_rest[k + 1] : 0.0);
+  std::vector<double> s(n), v(n);
+  s[k0] = f.s_log[k0];
+  v[k0] = f.v_log[k0];
+  // A follower already behind the ego at t0 drove at the headway its driver chose in the log: keep that time gap
+  // where it is shorter than IDM's (so the expert's own motion asks nothing of it). A gap the candidate creates
+  // later (a cut-in) is judged with IDM's headway.
+  auto desired = [&](std::size_t k) { return std::max(1.0, kDesiredSpeedFactor * v_max_rest[k]); };
+  ReactiveConfig idm = rc;
+  if (k0 == 0 && v[0] > 0.1) {
+    // Headway that puts the logged state in IDM balance at t0 (s* = gap sqrt(free term), acceleration 0), when
+    // that is shorter than T.
+    const Lead l0 = ego_lead(f, ego.states[0].box, ego.states[0].speed_mps, s[0]);
+    const double free0 = 1.0 - std::pow(v[0] / desired(0), rc.idm_exponent);
+    const double closing = v[0] * (v[0] - l0.speed_mps) / (2.0 * std::sqrt(rc.idm_accel_mps2 * rc.idm_decel_mps2));
+    const double t_bal = (std::max(l0.gap_m, rc.idm_min_gap_m) * std::sqrt(std::max(0.0, free0)) - rc.idm_min_gap_m - closing) / v[0];
+    idm.idm_headway_s = std::clamp(t_bal, 0.0, rc.idm_headway_s);
+  }
+  ReactiveTrack out;
+  out.agent = agent;
+  out.react_from_us = ego.states[k0].t_us;
+  bool deviates = false;
+  for (std::size_t k = k0; k + 1 < n; ++k) {
+    const Lead l = ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k]);
+    const double v0 = desired(k);
+    const double a = l.ahead ? idm_accel(v[k], v0, l.gap_m, l.speed_mps, idm) : idm_accel(v[k], v0, detail::kInf, 0.0, idm);
+    double vn = std::max(0.0, v[k] + a * dt);
+    double sn = s[k] + 0.5 * (v[k] + vn) * dt;
+    if (sn >= f.s_log[k + 1] - kOnLog_m) {
+      sn = f.s_log[k + 1];  // never ahead of the log (and on it within a micrometre: rounding is no reaction)
+      vn = std::min(vn, f.v_log[k + 1]);
+    } else {
+      deviates = true;
+      const double applied = (vn - v[k]) / dt;
+      if (l.ahead && -applied > out.max_braking_mps2) {
+        out.max_braking_mps2 = -applied;
+        out.max_braking_t_us = ego.states[k].t_us;
+      }
+    }
+    s[k + 1] = sn;
+    v[k + 1] = vn;
+  }
+  if (!deviates) return std::nullopt;
+  out.track.boxes.assign(log.boxes.begin(), log.boxes.end());
+  out.track.velocity_mps.assign(log.velocity_mps.begin(), log.velocity_mps.end());
+  for (std::size_t k = k0 + 1; k < n; ++k) {
+    if (s[k] == f.s_log[k]) continue;  // exactly on its log: keep the logged state
+    OrientedBox& b = out.track.boxes[k];
+    b.center = f.path.point_at(s[k]);
+    b.yaw_rad = logged_yaw_at(f, log, s[k]);
+    const auto [c, sn] = cf::geometry::cos_sin(b.yaw_rad);
+    out.track.velocity_mps[k] = v[k] * Eigen::Vector2d(c, sn);
+  }
+  return out;
+}
+
+}  // namespace
+
+double idm_accel(double v, double v0, double gap_m, double lead_speed, const ReactiveConfig& c) {
+  const double free = 1.0 - std::pow(v / v0, c.idm_exponent);
+  if (!std::isfinite(gap_m)) return c.idm_accel_mps2 * free;
+  const double s_star =
+      c.idm_min_gap_m + std::max(0.0, v * c.idm_headway_s + v * (v - lead_speed) / (2.0 * std::sqrt(c.idm_accel_mps2 * c.idm_decel_mps2)));
+  const double gap = std::max(gap_m, c.idm_min_gap_m);
+  return c.idm_accel_mps2 * (free - (s_star / gap) * (s_star / gap));
+}
+
+std::vector<FollowerGeo> find_followers(const SceneContext& geo, const OrientedBox& ego_box_t0, double ego_speed_t0,
+                                        const Thresholds& t) {
+  std::vector<FollowerGeo> out;
+  if (t.reactive.enabled == 0) return out;
+  const double ego_dir = ego_box_t0.yaw_rad + (ego_speed_t0 < 0 ? std::numbers::pi : 0.0);
+  const auto [ce, se] = cf::geometry::cos_sin(ego_box_t0.yaw_rad);
+  const Eigen::Vector2d ex(ce, se);
+  for (std::size_t tr = 0; tr < geo.dynamic_field().size(); ++tr) {
+    const std::size_t ai = geo.dynamic_agent(tr);
+    const AgentGeo& a = geo.agents()[ai];
+    if (a.cls != AgentClass::kVehicle && a.cls != AgentClass::kCyclist) continue;
+    if (!((a.box_t0.center - ego_box_t0.center).dot(ex) < 0.0)) continue;  // not behind the ego
+    const double dir = a.box_t0.yaw_rad + (a.speed_t0_mps < 0 ? std::numbers::pi : 0.0);
+    if (!(std::abs(wrap_angle(dir - ego_dir)) <= t.reactive.follower_max_heading_diff_rad)) continue;
+    if (auto f = make_follower(geo.agent_track(ai), ai, tr)) out.push_back(std::move(*f));
+  }
+  return out;
+}
+
+AgentOverlay::AgentOverlay(std::vector<ReactiveTrack> tracks, std::size_t n_agents, std::int64_t substep_us)
+    : tracks_(std::move(tracks)), index_(n_agents, -1) {
+  if (tracks_.empty()) return;
+  std::vector<BoxTrack> field_tracks;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    index_.at(tracks_[i].agent) = static_cast<int>(i);
+    field_tracks.push_back(tracks_[i].track);
+  }
+  field_ = std::make_shared<const cf::geometry::ObstacleField>(std::move(field_tracks), substep_us);
+}
+
+AgentOverlay simulate_followers(const SceneContext& geo, const cf::geometry::Rollout& ego, const Thresholds& t) {
+  std::vector<ReactiveTrack> tracks;
+  for (const FollowerGeo& f : geo.followers())
+    if (auto r = simulate_one(f, geo.agent_track(f.agent), ego, t, f.agent)) tracks.push_back(std::move(*r));
+  return AgentOverlay(std::move(tracks), geo.agents().size(), ego.substep_us);
+}
+
+}  // namespace cf::rules
