@@ -1,9 +1,10 @@
 // vru.pedestrian_conflict (Algorithm 1 line 25, "a pedestrian/cyclist conflict zone intersects the rollout
-// and ego speed exceeds 0.50 m/s"). Conflict zones (SceneContext::vru_zones): crosswalks that a pedestrian
-// or cyclist box touches at any dense time within the horizon, and the swept path (hull per 0.5 s interval)
-// of every moving, crossing pedestrian/cyclist. Measured: the maximum |ego speed| over the dense states whose
-// footprint intersects a zone (0 when none does); fails when measured > max_speed_mps. Not applicable when
-// the scene has no conflict zone.
+// and ego speed exceeds 0.50 m/s"). Conflict zones (SceneContext::vru_zones): the occupied part of every
+// crosswalk a pedestrian or cyclist box touches within the horizon (the crosswalk within crosswalk_buffer_m of
+// its boxes while on it), and the swept path (hull per 0.5 s interval) of every moving, crossing
+// pedestrian/cyclist; each active from time_buffer_s before the VRU is there until time_buffer_s after.
+// Measured: the maximum |ego speed| over the dense states whose footprint intersects an active zone (0 when none
+// does); fails when measured > max_speed_mps. Not applicable when the scene has no conflict zone.
 
 #include <algorithm>
 #include <cmath>
@@ -36,6 +37,7 @@ class PedestrianConflictRule final : public Rule {
     for (const auto& s : ctx.rollout.states) {
       const Aabb sb = aabb_of(s.box);
       for (const std::size_t i : near) {
+        if (s.t_us < zones[i].t_from_us || s.t_us > zones[i].t_to_us) continue;  // the VRU is not there then
         if (sb.distance(zones[i].box) > 0 || !cf::geometry::intersects(s.box, zones[i].polygon)) continue;
         const double v = std::abs(s.speed_mps);
         if (!entered || v > vmax) {

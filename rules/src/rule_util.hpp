@@ -118,4 +118,9 @@ inline RuleResult make_result(std::string_view name, double threshold, const cha
 /// Convex hull (Andrew's monotone chain), counter-clockwise, no repeated points.
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts);
 
+/// `subject` (any simple polygon) intersected with the counter-clockwise convex polygon `clip`
+/// (Sutherland-Hodgman; a concave subject may keep zero-width connecting edges, harmless for overlap tests).
+std::vector<Eigen::Vector2d> clip_to_convex(const std::vector<Eigen::Vector2d>& subject,
+                                            const std::vector<Eigen::Vector2d>& clip);
+
 }  // namespace cf::rules::detail

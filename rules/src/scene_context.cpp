@@ -96,6 +96,31 @@ bool point_in_ring(const Polygon2& ring, const Eigen::Vector2d& q) {
 }
 
 namespace detail {
+std::vector<Eigen::Vector2d> clip_to_convex(const std::vector<Eigen::Vector2d>& subject,
+                                            const std::vector<Eigen::Vector2d>& clip) {
+  // Sutherland-Hodgman: the subject clipped by each edge of the counter-clockwise convex clip polygon.
+  std::vector<Eigen::Vector2d> out = subject;
+  const std::size_t m = clip.size();
+  if (m < 3) return {};
+  auto side = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+    return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
+  };
+  for (std::size_t e = 0; e < m && !out.empty(); ++e) {
+    const Eigen::Vector2d& a = clip[e];
+    const Eigen::Vector2d& b = clip[(e + 1) % m];
+    std::vector<Eigen::Vector2d> in = std::move(out);
+    out.clear();
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      const Eigen::Vector2d& p = in[i];
+      const Eigen::Vector2d& q = in[(i + 1) % in.size()];
+      const double sp = side(a, b, p), sq = side(a, b, q);
+      if (sp >= 0) out.push_back(p);
+      if ((sp >= 0) != (sq >= 0)) out.push_back(p + (sp / (sp - sq)) * (q - p));
+    }
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
   std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
@@ -449,24 +474,34 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   // Pedestrian / cyclist conflict zones.
   const auto& pc = t.pedestrian_conflict;
   auto is_vru = [](AgentClass k) { return k == AgentClass::kPedestrian || k == AgentClass::kCyclist; };
+  const std::int64_t time_buffer_us = cf::scene::seconds_to_us(pc.time_buffer_s);
   for (const auto& cw : scene.map.crosswalks) {
     if (cw.polygon.vertices.size() < 3) continue;
     for (std::size_t i = 0; i < c.agents_.size(); ++i) {
       if (!is_vru(c.agents_[i].cls)) continue;
-      bool on = false;
-      for (const auto& b : c.tracks_[i].boxes)
-        if (cf::geometry::intersects(b, cw.polygon)) {
-          on = true;
-          break;
-        }
-      if (!on) continue;
+      // The VRU's boxes while it touches the crosswalk, widened by the buffer: the occupied part.
+      const auto& boxes = c.tracks_[i].boxes;
+      std::vector<Eigen::Vector2d> pts;
+      std::size_t k_first = boxes.size(), k_last = 0;
+      for (std::size_t k = 0; k < boxes.size(); ++k) {
+        if (!cf::geometry::intersects(boxes[k], cw.polygon)) continue;
+        k_first = std::min(k_first, k);
+        k_last = k;
+        OrientedBox wide = boxes[k];
+        wide.half_length_m += pc.crosswalk_buffer_m;
+        wide.half_width_m += pc.crosswalk_buffer_m;
+        for (const auto& p : wide.corners()) pts.push_back(p);
+      }
+      if (k_first == boxes.size()) continue;
       VruZone z;
       z.id = "crosswalk:" + cw.id;
       z.agent_id = c.agents_[i].id;
-      z.polygon = cw.polygon;
+      z.polygon.vertices = detail::clip_to_convex(cw.polygon.vertices, detail::convex_hull(std::move(pts)));
+      if (z.polygon.vertices.size() < 3) continue;
       z.box = aabb_of(z.polygon.vertices);
+      z.t_from_us = static_cast<std::int64_t>(k_first) * ro.substep_us - time_buffer_us;
+      z.t_to_us = static_cast<std::int64_t>(k_last) * ro.substep_us + time_buffer_us;
       c.vru_zones_.push_back(std::move(z));
-      break;  // agents are in id order: the first VRU names the zone
     }
   }
   const double ego_yaw = scene.ego.history.empty() ? 0.0 : scene.ego.current().pose.yaw_rad;
@@ -489,6 +524,8 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       z.polygon.vertices = detail::convex_hull(std::move(pts));
       if (z.polygon.vertices.size() < 3) continue;
       z.box = aabb_of(z.polygon.vertices);
+      z.t_from_us = static_cast<std::int64_t>(k0) * ro.substep_us - time_buffer_us;
+      z.t_to_us = static_cast<std::int64_t>(std::min(k0 + per_sample, boxes.size() - 1)) * ro.substep_us + time_buffer_us;
       c.vru_zones_.push_back(std::move(z));
     }
   }

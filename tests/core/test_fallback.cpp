@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include "cf/core/generate.hpp"
 #include "cf/io/native_scene.hpp"
+#include <nlohmann/json.hpp>
 #include "planner_test_scenes.hpp"
 
 namespace cf::core {
@@ -107,6 +109,93 @@ TEST(FallbackExamples, MonotoneOnEveryExample) {
       }
     }
   }
+}
+
+TEST(FallbackSearch, EveryOptionKeepsTheRouteLaneAndNeverAccelerates) {
+  for (const char* name : {"multi_lane_leader", "lane_change_traffic", "red_light", "pedestrian_crosswalk",
+                           "blocked_lane", "intersection_turn"}) {
+    auto r = io::read_scene_file(std::string(CF_REPO_DIR) + "/examples/scenes/" + name + ".json");
+    ASSERT_TRUE(r.ok()) << name;
+    const auto options = fallback_options(compute_scene_cues(r.value()));
+    ASSERT_FALSE(options.empty());
+    EXPECT_EQ(options.front().option, FallbackOption::kNearestSafeStop) << name;
+    for (std::size_t i = 0; i < options.size(); ++i) {
+      expect_monotone_stop_profile(options[i], std::string(name) + "/" + to_string(options[i].option));
+      if (i) EXPECT_LT(static_cast<int>(options[i - 1].option), static_cast<int>(options[i].option)) << name;
+    }
+  }
+}
+
+TEST(FallbackSearch, OptionsExistOnlyWhereTheyMakeSense) {
+  scene::Scene free_road = three_lane_scene();
+  const auto a = fallback_options(compute_scene_cues(free_road));
+  // Free road, no leader: nearest safe stop, firm stop, max braking stop.
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_EQ(a[1].option, FallbackOption::kFirmStop);
+  EXPECT_EQ(a[2].option, FallbackOption::kMaxBrakingStop);
+  // Harder braking stops sooner.
+  EXPECT_LT(*a[1].stop_s_m, *a[0].stop_s_m);
+  EXPECT_LT(*a[2].stop_s_m, *a[1].stop_s_m);
+  scene::Scene with_leader = three_lane_scene();
+  with_leader.agents.push_back(cv_agent("lead", AgentClass::kVehicle, 40.0, 0.0, 0.0, 10.0));
+  const auto b = fallback_options(compute_scene_cues(with_leader));
+  ASSERT_EQ(b.size(), 4u);
+  EXPECT_EQ(b[1].option, FallbackOption::kKeepBehindLeader);
+  EXPECT_FALSE(b[1].stop_s_m);
+  scene::Scene red = three_lane_scene();
+  testing::add_signal_stop_line(red, 60.0, -1);
+  const auto c = fallback_options(compute_scene_cues(red));
+  ASSERT_GE(c.size(), 2u);
+  EXPECT_EQ(c[1].option, FallbackOption::kHoldAtLine);
+  EXPECT_EQ(c[1].stop_reason, "stop line s1");
+}
+
+/// The fallback block and fallback_safe of the first rejected tuple of `s`.
+nlohmann::json first_rejected(const scene::Scene& s, const GeneratorOptions& o = {}) {
+  const SceneTuples out = Generator(o).run(s);
+  for (const auto& t : out.tuples)
+    if (t.fallback_used) return nlohmann::json::parse(t.json);
+  return nullptr;
+}
+
+TEST(FallbackSearch, KeepsTheFirstOptionThatPassesEveryRule) {
+  // 15 m/s with a follower 8 m behind and a leader 40 m ahead at the same speed, a solid line on the left (so
+  // "change to the left lane" is rejected): the comfortable stop (4.3 m/s^2) asks more of the follower than
+  // 4.05 m/s^2; keeping behind the leader is safe.
+  scene::Scene s = three_lane_scene({.marking_left = scene::MarkingType::kSolid, .ego_speed_mps = 15.0});
+  for (auto& h : s.ego.history) h.pose.position.x() = 15.0 * static_cast<double>(h.t_us) * 1e-6;
+  s.agents.push_back(cv_agent("follower", AgentClass::kVehicle, -2.4 - 8.0 - 2.25, 0.0, 0.0, 15.0));
+  s.agents.push_back(cv_agent("lead", AgentClass::kVehicle, 2.4 + 40.0 + 2.25, 0.0, 0.0, 15.0));
+  scene::sort_by_id(s);
+  GeneratorOptions o;
+  o.all_classes = true;  // dense counterfactuals: some are rejected (e.g. "stop": the follower)
+  const auto t = first_rejected(s, o);
+  ASSERT_FALSE(t.is_null());
+  EXPECT_TRUE(t["fallback_safe"].get<bool>()) << t["fallback"].dump();
+  EXPECT_EQ(t["fallback"]["option"], "keep_behind_leader") << t["fallback"].dump();
+  EXPECT_EQ(t["fallback"]["options_tried"], 2);
+  EXPECT_TRUE(t["fallback"]["failing_rules"].empty());
+}
+
+TEST(FallbackSearch, NoSafeOptionIsRecordedAndCounted) {
+  // The ego starts half off the road: every option leaves the drivable area.
+  scene::Scene s = three_lane_scene();
+  for (auto& h : s.ego.history) h.pose.position.y() = -4.8;
+  const auto t = first_rejected(s);
+  ASSERT_FALSE(t.is_null());
+  EXPECT_FALSE(t["fallback_safe"].get<bool>());
+  EXPECT_EQ(t["fallback"]["option"], "nearest_safe_stop");
+  EXPECT_EQ(t["fallback"]["options_tried"], 3);
+  const auto& fr = t["fallback"]["failing_rules"];
+  EXPECT_NE(std::find(fr.begin(), fr.end(), "map.drivable_area"), fr.end()) << fr.dump();
+  GenerateSummary sum;
+  sum.add(Generator({}).run(s));
+  EXPECT_GT(sum.rejected_tuples, 0);
+  EXPECT_EQ(sum.unsafe_fallback_tuples, sum.rejected_tuples);
+  EXPECT_EQ(sum.unsafe_fallback_rules.at("map.drivable_area"), sum.unsafe_fallback_tuples);
+  EXPECT_EQ(sum.fallback_options_kept.at("nearest_safe_stop"), 1);
+  const auto js = nlohmann::json::parse(sum.to_json());
+  EXPECT_EQ(js["unsafe_fallback_tuples"], sum.unsafe_fallback_tuples);
 }
 
 }  // namespace

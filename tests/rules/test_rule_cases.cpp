@@ -103,6 +103,7 @@ Thresholds random_decision_thresholds(std::mt19937_64& rng, Thresholds t) {
   t.blocked_lane.min_lateral_clearance_m = uniform(rng, 0.0, 2.0);
   t.pedestrian_conflict.max_speed_mps = uniform(rng, 0.0, 12.0);
   t.route.max_heading_deviation_rad = uniform(rng, 0.0, 3.2);
+  t.reactive.max_follower_decel_mps2 = uniform(rng, 0.0, 10.0);
   return t;
 }
 

@@ -472,7 +472,8 @@ R = "vru.pedestrian_conflict"
 def crosswalk_scene(name, ego_x, ego_v):
     s = base_scene(name, ego_x=ego_x, ego_v=ego_v)
     s["map"]["crosswalks"] = [{"id": "cw1", "polygon": [[20.0, -1.75], [24.0, -1.75], [24.0, 8.75], [20.0, 8.75]]}]
-    s["agents"] = [agent("ped", "pedestrian", 22.0, 6.5, math.pi / 2, 0.0, 0.5, 0.5)]
+    # standing on the crosswalk in l2, 1.25 m beside l1: within the 2 m buffer of the occupied part
+    s["agents"] = [agent("ped", "pedestrian", 22.0, 2.5, math.pi / 2, 0.0, 0.5, 0.5)]
     return s
 for v, verdict, nm in ((0.45, "pass", "just_inside"), (0.55, "fail", "just_outside"), (5.0, "fail", "fail")):
     tr = straight(16.0, 0.0, v)
@@ -482,6 +483,9 @@ for v, verdict, nm in ((0.45, "pass", "just_inside"), (0.55, "fail", "just_outsi
           "first_violation_tolerance_us": 0})
 case(R, "pass", "waits before the occupied crosswalk", crosswalk_scene("ped_pass", 10.0, 0.0), straight(10.0, 0.0, 0.0),
      {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
+s = crosswalk_scene("ped_far_kerb", 16.0, 10.0); s["agents"][0]["state"]["pose"][1] = 8.5
+case(R, "far_kerb", "a pedestrian waiting at the far kerb (5 m from l1) does not make l1's part of the crosswalk a conflict",
+     s, straight(16.0, 0.0, 10.0), {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
 s = base_scene("ped_swept")
 s["agents"] = [agent("walker", "pedestrian", 30.0, -6.5, math.pi / 2, 1.5, 0.5, 0.5)]
 case(R, "crossing_swept_path", "drives through the swept path of a crossing pedestrian at 10 m/s", s,

@@ -69,12 +69,15 @@ struct StopLineGeo {
   std::vector<std::size_t> lane_geo;  ///< indices into SceneContext::lanes() of the controlled lanes
 };
 
-/// A pedestrian/cyclist conflict zone: an occupied crosswalk or (part of) the swept path of a crossing VRU.
+/// A pedestrian/cyclist conflict zone: the occupied part of a crosswalk or (part of) the swept path of a crossing
+/// VRU, active over a time window.
 struct VruZone {
   std::string id;        ///< "crosswalk:<id>" or "swept:<agent id>"
   std::string agent_id;  ///< the VRU that makes the zone a conflict (first by id for crosswalks)
-  Polygon2 polygon;      ///< convex for swept zones; the crosswalk polygon otherwise
+  Polygon2 polygon;      ///< convex for swept zones; the occupied part of the crosswalk otherwise
   Aabb box;
+  std::int64_t t_from_us = 0;  ///< active from (inclusive; the VRU's time there minus the time buffer)
+  std::int64_t t_to_us = 0;    ///< active until (inclusive)
 };
 
 /// Per-agent facts at t0.

@@ -82,6 +82,11 @@ struct PedestrianConflictConfig {
   double crossing_min_angle_rad = std::numbers::pi / 6.0;  ///< a moving VRU is crossing when its heading differs
                                           ///< from the ego heading at t0 by more than this and less than
                                           ///< pi minus this (30 deg); not in the paper, structural
+  double crosswalk_buffer_m = 2.0;        ///< an occupied crosswalk is a conflict zone within this distance of the
+                                          ///< VRU's boxes while on it (not the whole crosswalk: a cyclist waiting at
+                                          ///< the far kerb does not block the near lane); not in the paper, structural
+  double time_buffer_s = 1.0;             ///< a zone is active from this long before the VRU is there until this long
+                                          ///< after it left; not in the paper, structural
 };
 
 /// route.consistency: the rollout must keep to the route's direction (cfgen's addition for the paper's
