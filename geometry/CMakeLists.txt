@@ -7,8 +7,10 @@ add_library(cf_geometry
   src/crossing.cpp
   src/drivable.cpp
   src/frenet.cpp
+  src/line_gap.cpp
   src/obstacles.cpp
-  src/rollout.cpp)
+  src/rollout.cpp
+  src/weld.cpp)
 add_library(cf::geometry ALIAS cf_geometry)
 target_include_directories(cf_geometry PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -14,6 +14,7 @@
 #include "cgal_convert.hpp"
 #include "cgal_polygon.hpp"
 #include "internal.hpp"
+#include "weld.hpp"
 
 namespace cf::geometry {
 
@@ -83,22 +84,31 @@ bool ring_less(const Polygon2& a, const Polygon2& b) {
 std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons) {
   // Aggregated union (CGAL's divide-and-conquer join over all pieces at once): joining the pieces one by one
   // re-sweeps the growing arrangement for every piece, quadratic in the number of lane polygons.
-  std::vector<CGAL::Polygon_with_holes_2<Epeck>> pieces;
-  pieces.reserve(polygons.size());
   for (std::size_t i = 0; i < polygons.size(); ++i) {
-    const auto& pw = polygons[i];
-    if (auto why = simplicity_problem(pw.outer))
+    if (auto why = simplicity_problem(polygons[i].outer))
       throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " outer ring: " + *why);
+    for (std::size_t h = 0; h < polygons[i].holes.size(); ++h)
+      if (auto why = simplicity_problem(polygons[i].holes[h]))
+        throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " hole " + std::to_string(h) + ": " + *why);
+  }
+  // Weld adjacent polygons (shared edges bit for bit); a ring the weld made non-simple keeps its input shape.
+  std::vector<PolygonWithHoles2> welded = weld_polygons(polygons, tolerance::kWeld_m);
+  for (std::size_t i = 0; i < welded.size(); ++i) {
+    auto keep = [](Polygon2& w, const Polygon2& in) {
+      if (w.vertices != in.vertices && simplicity_problem(w)) w = in;
+    };
+    keep(welded[i].outer, polygons[i].outer);
+    for (std::size_t h = 0; h < welded[i].holes.size(); ++h) keep(welded[i].holes[h], polygons[i].holes[h]);
+  }
+  std::vector<CGAL::Polygon_with_holes_2<Epeck>> pieces;
+  pieces.reserve(welded.size());
+  for (const auto& pw : welded) {
     if (pw.holes.empty()) {
       pieces.emplace_back(to_cgal<Epeck>(oriented(pw.outer, true)));
       continue;
     }
     CGAL::Polygon_set_2<Epeck> piece(to_cgal<Epeck>(oriented(pw.outer, true)));
-    for (std::size_t h = 0; h < pw.holes.size(); ++h) {
-      if (auto why = simplicity_problem(pw.holes[h]))
-        throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " hole " + std::to_string(h) + ": " + *why);
-      piece.difference(to_cgal<Epeck>(oriented(pw.holes[h], true)));
-    }
+    for (const auto& hole : pw.holes) piece.difference(to_cgal<Epeck>(oriented(hole, true)));
     piece.polygons_with_holes(std::back_inserter(pieces));
   }
   CGAL::Polygon_set_2<Epeck> all;

@@ -7,10 +7,22 @@
 #include <string>
 
 #include "cf/geometry/error.hpp"
+#include "cf/geometry/polygon.hpp"
 #include "internal.hpp"
 #include "sweep.hpp"
 
 namespace cf::geometry {
+
+namespace {
+double max_sagitta(const std::vector<OrientedBox>& boxes) {
+  double s = 0.0;
+  for (std::size_t k = 0; k + 1 < boxes.size(); ++k) {
+    const double r = std::max(detail::half_diagonal(boxes[k]), detail::half_diagonal(boxes[k + 1]));
+    s = std::max(s, r * (1.0 - std::cos(0.5 * std::abs(wrap_angle(boxes[k + 1].yaw_rad - boxes[k].yaw_rad)))));
+  }
+  return s;
+}
+}  // namespace
 
 struct ObstacleField::Impl {
   std::vector<BoxTrack> tracks;
@@ -21,6 +33,7 @@ struct ObstacleField::Impl {
   std::vector<detail::Aabb> total_aabb;
   // Per track and state: the box with its axes evaluated once (exact distance / overlap tests reuse them).
   std::vector<std::vector<detail::BoxFrame>> frames;
+  std::vector<double> slack;  // per track: sweep_slack_m
 };
 
 ObstacleField::ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_us) : impl_(std::make_unique<Impl>()) {
@@ -32,6 +45,7 @@ ObstacleField::ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_
   impl_->interval_aabb.resize(m);
   impl_->total_aabb.resize(m);
   impl_->frames.resize(m);
+  impl_->slack.resize(m);
   for (std::size_t i = 0; i < m; ++i) {
     const auto& boxes = impl_->tracks[i].boxes;
     auto& r = impl_->radius[i];
@@ -45,6 +59,7 @@ ObstacleField::ObstacleField(std::vector<BoxTrack> tracks, std::int64_t substep_
       impl_->frames[i].emplace_back(b);
       impl_->total_aabb[i].add_disk(b.center, r.back());
     }
+    impl_->slack[i] = max_sagitta(boxes);
     auto& ia = impl_->interval_aabb[i];
     for (std::size_t k = 0; k + 1 < boxes.size(); ++k) {
       detail::Aabb a;
@@ -72,6 +87,99 @@ void check_ego(const Rollout& ego, const std::vector<char>* mask, std::int64_t s
   if (mask && mask->size() != ntracks)
     throw GeometryError(std::string("ObstacleField::") + fn + ": mask size " + std::to_string(mask->size()) +
                         " != track count " + std::to_string(ntracks));
+}
+
+/// Distance of the boxes interpolated at fraction f of one dense interval (interpolate_box on both).
+struct IntervalPair {
+  const OrientedBox &e0, &e1, &a0, &a1;
+  double lipschitz = 0.0;  // |d(f) - d(g)| <= lipschitz |f - g| (relative centre motion + corner arcs)
+  IntervalPair(const OrientedBox& e0_, const OrientedBox& e1_, const OrientedBox& a0_, const OrientedBox& a1_)
+      : e0(e0_), e1(e1_), a0(a0_), a1(a1_) {
+    lipschitz = ((e1.center - e0.center) - (a1.center - a0.center)).norm() +
+                std::max(detail::half_diagonal(e0), detail::half_diagonal(e1)) * std::abs(wrap_angle(e1.yaw_rad - e0.yaw_rad)) +
+                std::max(detail::half_diagonal(a0), detail::half_diagonal(a1)) * std::abs(wrap_angle(a1.yaw_rad - a0.yaw_rad));
+  }
+  double at(double f) const {
+    return detail::distance(detail::BoxFrame(interpolate_box(e0, e1, f)), detail::BoxFrame(interpolate_box(a0, a1, f)));
+  }
+  /// Lower bound of the distance centre-disks apart over the whole interval (centres move linearly).
+  double disk_bound() const {
+    const Eigen::Vector2d u0 = e0.center - a0.center, u1 = e1.center - a1.center;
+    return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) -
+           std::max(detail::half_diagonal(e0), detail::half_diagonal(e1)) -
+           std::max(detail::half_diagonal(a0), detail::half_diagonal(a1));
+  }
+};
+
+/// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
+/// `best_f`) wherever an attained distance is below it: a sub-interval [f0, f1] is dropped when the Lipschitz
+/// bound (d(f0) + d(f1) - L (f1 - f0)) / 2 is within `accuracy_m` of `best` (of min(best, stop_below) for an
+/// "any value below stop_below" query, which returns as soon as one is found). Returns best < stop_below.
+bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
+                     double& best_f) {
+  struct Node {
+    double f0, d0, f1, d1;
+  };
+  const bool query = stop_below > -std::numeric_limits<double>::infinity();
+  Node stack[64];
+  int top = 0;
+  stack[top++] = {0.0, d0, 1.0, d1};
+  constexpr double kMinWidth = 1e-9;  // of the interval: far below any time resolution (0.1 ns per 0.1 s)
+  while (top > 0) {
+    const Node nd = stack[--top];
+    const double lower = 0.5 * (nd.d0 + nd.d1 - p.lipschitz * (nd.f1 - nd.f0));
+    if (lower >= (query ? std::min(best, stop_below) : best) - accuracy_m || nd.f1 - nd.f0 < kMinWidth) continue;
+    const double fm = 0.5 * (nd.f0 + nd.f1);
+    const double dm = p.at(fm);
+    if (dm < best) {
+      best = dm;
+      best_f = fm;
+      if (best < stop_below) return true;
+    }
+    if (top + 2 > 64) continue;  // depth bound (never reached at kMinWidth: 2^-30 > 1e-9)
+    // Depth first, the half with the smaller end value on top (visited first).
+    const Node lo{nd.f0, nd.d0, fm, dm}, hi{fm, dm, nd.f1, nd.d1};
+    if (nd.d0 <= nd.d1) {
+      stack[top++] = hi;
+      stack[top++] = lo;
+    } else {
+      stack[top++] = lo;
+      stack[top++] = hi;
+    }
+  }
+  return best < stop_below;
+}
+
+/// Golden-section polish of a minimum found at f (within +-w): only ever lowers best, so the value stays an
+/// attained distance; it makes the result independent of which branch-and-bound node found the basin.
+void polish(const IntervalPair& p, double w, double& best, double& best_f) {
+  constexpr double kG = 0.6180339887498949;
+  double lo = std::max(0.0, best_f - w), hi = std::min(1.0, best_f + w);
+  double x1 = hi - kG * (hi - lo), x2 = lo + kG * (hi - lo);
+  double y1 = p.at(x1), y2 = p.at(x2);
+  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+    if (y1 <= y2) {
+      hi = x2;
+      x2 = x1;
+      y2 = y1;
+      x1 = hi - kG * (hi - lo);
+      y1 = p.at(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      y1 = y2;
+      x2 = lo + kG * (hi - lo);
+      y2 = p.at(x2);
+    }
+    if (y1 < best) {
+      best = y1;
+      best_f = x1;
+    }
+    if (y2 < best) {
+      best = y2;
+      best_f = x2;
+    }
+  }
 }
 
 }  // namespace
@@ -124,6 +232,44 @@ void ObstacleField::min_distance(const EgoView& ego, const std::vector<char>* ma
   }
 }
 
+void ObstacleField::min_between_states(const EgoView& ego, const std::vector<char>* mask, ClearanceResult& res) const {
+  const Impl& f = *impl_;
+  const auto& es = ego.es;
+  double best = res.min_distance_m;
+  int best_track = -1;
+  std::size_t best_k = 0;
+  double best_f = 0.0;
+  for (std::size_t i = 0; i < f.tracks.size(); ++i) {
+    if (mask && (*mask)[i] == 0) continue;
+    const auto& boxes = f.tracks[i].boxes;
+    const std::size_t n = std::min(ego.ne, boxes.size());
+    if (n < 2 || !(ego.aabb.distance(f.total_aabb[i]) < best)) continue;  // the disks cover every interval
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
+      if (p.disk_bound() >= best - tolerance::kContinuousMin_m) continue;
+      const double d0 = detail::distance(ego.ef[k], f.frames[i][k]);
+      const double d1 = detail::distance(ego.ef[k + 1], f.frames[i][k + 1]);
+      double fk = 0.0;
+      const double before = best;
+      interval_search(p, d0, d1, tolerance::kContinuousMin_m, -std::numeric_limits<double>::infinity(), best, fk);
+      if (best < before) {
+        best_track = static_cast<int>(i);
+        best_k = k;
+        best_f = fk;
+      }
+    }
+  }
+  if (best_track < 0) return;
+  const std::size_t i = static_cast<std::size_t>(best_track);
+  const IntervalPair p(es[best_k].box, es[best_k + 1].box, f.tracks[i].boxes[best_k], f.tracks[i].boxes[best_k + 1]);
+  // The node that found the minimum is at most kContinuousMin_m / L wide on each side... polish around it.
+  const double w = p.lipschitz > 0.0 ? std::min(0.5, 4.0 * tolerance::kContinuousMin_m / p.lipschitz) : 0.5;
+  polish(p, w, best, best_f);
+  res.min_distance_m = best;
+  res.track = best_track;
+  res.t_us = es[best_k].t_us + static_cast<std::int64_t>(std::llround(best_f * static_cast<double>(es[best_k + 1].t_us - es[best_k].t_us)));
+}
+
 ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<char>* mask) const {
   ClearanceResult res;
   const Impl& f = *impl_;
@@ -141,6 +287,7 @@ ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<c
   // The minimum distance and the first contact are independent searches (each track's distance scan only
   // reads and lowers the distance bound, its contact scan only the contact bound).
   min_distance(view, mask, res);
+  min_between_states(view, mask, res);
 
   std::int64_t best_contact = std::numeric_limits<std::int64_t>::max();
   for (std::size_t i = 0; i < f.tracks.size(); ++i) {
@@ -205,6 +352,19 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
     // below it and is skipped.
     constexpr double kPruneSlack_m = 1e-6;
     for (std::size_t k = 0; k < es.size(); ++k) {
+      // The interval (k-1, k) between dense states first: a value below the threshold there also makes the
+      // clearance of the first k + 1 states fall below it.
+      for (std::size_t i = 0; k > 0 && i < f.tracks.size(); ++i) {
+        if (mask && (*mask)[i] == 0) continue;
+        const auto& boxes = f.tracks[i].boxes;
+        if (k >= boxes.size()) continue;
+        const IntervalPair p(es[k - 1].box, es[k].box, boxes[k - 1], boxes[k]);
+        if (p.disk_bound() >= threshold_m) continue;
+        const double d0 = detail::distance(detail::BoxFrame(es[k - 1].box), f.frames[i][k - 1]);
+        const double d1 = detail::distance(detail::BoxFrame(es[k].box), f.frames[i][k]);
+        double best = std::min(d0, d1), bf = 0.0;
+        if (interval_search(p, d0, d1, tolerance::kContinuousMin_m, threshold_m, best, bf)) return k + 1;
+      }
       bool have_frame = false;
       detail::BoxFrame ek;
       for (std::size_t i = 0; i < f.tracks.size(); ++i) {
@@ -242,6 +402,15 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
   }
   if (lo == es.size() && !below(lo)) return 0;
   return lo;
+}
+
+double ObstacleField::sweep_slack_m(std::size_t track) const { return impl_->slack.at(track); }
+
+double sweep_slack_m(const Rollout& ego) {
+  std::vector<OrientedBox> boxes;
+  boxes.reserve(ego.states.size());
+  for (const auto& s : ego.states) boxes.push_back(s.box);
+  return max_sagitta(boxes);
 }
 
 std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vector2d& ego_velocity_mps,

@@ -66,4 +66,27 @@ Rollout rollout_footprint(const std::vector<std::int64_t>& t_us, const std::vect
   return r;
 }
 
+OrientedBox interpolate_box(const OrientedBox& a, const OrientedBox& b, double f) {
+  if (f <= 0.0) return a;
+  if (f >= 1.0) return b;
+  return detail::lerp_box(a, b, f);
+}
+
+RolloutState state_at(const Rollout& r, std::int64_t t_us) {
+  if (r.states.empty()) throw GeometryError("state_at: empty rollout");
+  if (t_us <= r.states.front().t_us) return r.states.front();
+  if (t_us >= r.states.back().t_us) return r.states.back();
+  const auto k = static_cast<std::size_t>((t_us - r.states.front().t_us) / r.substep_us);
+  const RolloutState& a = r.states[k];
+  if (a.t_us == t_us || k + 1 >= r.states.size()) return a;
+  const RolloutState& b = r.states[k + 1];
+  const double f = static_cast<double>(t_us - a.t_us) / static_cast<double>(b.t_us - a.t_us);
+  RolloutState s;
+  s.t_us = t_us;
+  s.box = interpolate_box(a.box, b.box, f);
+  s.speed_mps = a.speed_mps + f * (b.speed_mps - a.speed_mps);
+  s.is_sample = false;
+  return s;
+}
+
 }  // namespace cf::geometry

@@ -1,5 +1,6 @@
 // safety.clearance (Algorithm 1 line 10, "dynamic-object clearance < 0.50 m"): the minimum distance between
-// the ego footprint and any vehicle, pedestrian or cyclist over the dense rollout must be at least
+// the ego footprint and any vehicle, pedestrian or cyclist over the rollout (continuous time: at and between
+// the dense states, ObstacleField::clearance) must be at least
 // thresholds.clearance.min_clearance_m. A swept contact (overlap found between dense states) with ANY agent,
 // static obstacles included, sets the measured clearance to 0, which always fails (the threshold is > 0).
 
@@ -98,8 +99,11 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
     upper = std::min(upper, cf::geometry::distance(r.states[q].box, box_at(q)));
   }
   mask.assign(n, 0);
-  // The slack only absorbs rounding between the AABB and the exact box distance.
-  for (std::size_t i = 0; i < n; ++i) mask[i] = lower[i] <= upper + cf::geometry::tolerance::kCoincident_m ? 1 : 0;
+  // The slack absorbs rounding between the AABB and the exact box distance, and the corner arcs between dense
+  // states (the continuous minimum may lie there, up to both sagittas outside the dense windows).
+  const double ego_slack = cf::geometry::sweep_slack_m(r);
+  for (std::size_t i = 0; i < n; ++i)
+    mask[i] = lower[i] - ego_slack - field.sweep_slack_m(i) <= upper + cf::geometry::tolerance::kCoincident_m ? 1 : 0;
   mask[best] = 1;
   return true;
 }
@@ -150,7 +154,7 @@ class ClearanceRule final : public Rule {
     std::optional<std::int64_t> first = contact_us;
     if (dyn.min_distance_m < thr) {
       const std::size_t lo = geo.dynamic_field().first_prefix_below(ctx.rollout, thr, &dyn_mask);
-      const std::int64_t t_dist = ctx.rollout.states[lo - 1].t_us;
+      const std::int64_t t_dist = ctx.rollout.states[lo > 0 ? lo - 1 : ctx.rollout.states.size() - 1].t_us;
       if (!first || t_dist < *first) first = t_dist;
     }
     r.first_violation_us = first;

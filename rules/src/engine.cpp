@@ -118,7 +118,7 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
   else if (rule == kDrivableArea) fails = drivable_fails(m, t);
   else if (rule == kSolidBoundary) fails = solid_boundary_fails(m, t);
   else if (rule == kWrongWay) fails = wrong_way_fails(m, t);
-  else if (rule == kStopLine) fails = stop_line_fails(m, t);
+  else if (rule == kStopLine) return stop_line_decide(m, recorded.evidence, t);
   else if (rule == kPedestrianConflict) fails = pedestrian_fails(m, t);
   else if (rule == kRouteConsistency) fails = route_fails(m, t);
   else return recorded.verdict;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cf/geometry/rollout.hpp"
+#include "cf/geometry/tolerance.hpp"
 #include "cf/rules/rule.hpp"
 #include "cf/rules/scene_context.hpp"
 #include "cf/rules/thresholds.hpp"
@@ -38,6 +39,22 @@ inline bool solid_boundary_fails(double measured_m, const Thresholds& t) {
 inline bool wrong_way_fails(double measured_m, const Thresholds& t) { return measured_m > t.wrong_way.max_distance_m; }
 inline bool stop_line_fails(double measured_m, const Thresholds& t) {
   return measured_m < t.stop_line.min_stop_distance_m;
+}
+/// traffic.stop_line from its evidence: one (start_gap_m, min_gap_m) pair per maximal interval of time in
+/// which a stop is required at a line on the approach (the front-edge gap when the requirement begins and its
+/// minimum over the interval). An interval fails when the ego moved forward during it (the gap shrank by more
+/// than tolerance::kStopLineForward_m) to less than the margin; an ego that stands within the margin passes.
+inline bool stop_interval_fails(const std::pair<double, double>& e, const Thresholds& t) {
+  return stop_line_fails(e.second, t) && e.second < e.first - cf::geometry::tolerance::kStopLineForward_m;
+}
+/// The verdict of an applicable traffic.stop_line result. Results written before the evidence was recorded
+/// (a finite measured value, no evidence) fall back to the measured value alone.
+inline Verdict stop_line_decide(double measured_m, const std::vector<std::pair<double, double>>& evidence,
+                                const Thresholds& t) {
+  if (evidence.empty()) return std::isfinite(measured_m) && stop_line_fails(measured_m, t) ? Verdict::kFail : Verdict::kPass;
+  for (const auto& e : evidence)
+    if (stop_interval_fails(e, t)) return Verdict::kFail;
+  return Verdict::kPass;
 }
 inline bool pedestrian_fails(double measured_mps, const Thresholds& t) {
   return measured_mps > t.pedestrian_conflict.max_speed_mps;

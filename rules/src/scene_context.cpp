@@ -160,17 +160,30 @@ bool SceneContext::lane_contains(std::size_t lane, const Eigen::Vector2d& q) con
   const std::size_t n = v.size();
   if (n < 3) return false;
   const RingIndex& ix = lane_rings_[lane];
+  constexpr double tol = cf::geometry::tolerance::kOnBoundary_m;
+  if (!(q.y() >= ix.y_min - tol && q.y() <= ix.y_max + tol)) return false;
   // An edge toggles only when min(a.y, b.y) <= q.y < max(a.y, b.y), so only when q.y lies in the ring's
   // y-range and the edge is listed in q.y's bucket; the others cannot change the parity.
-  if (!(q.y() >= ix.y_min && q.y() <= ix.y_max)) return false;
-  const int b = ring_bucket(q.y(), ix.y_min, ix.inv_h, ix.buckets);
-  bool inside = false;
-  for (int k = ix.start[static_cast<std::size_t>(b)]; k < ix.start[static_cast<std::size_t>(b) + 1]; ++k) {
-    const std::size_t i = static_cast<std::size_t>(ix.edges[static_cast<std::size_t>(k)]);
-    const std::size_t j = i == 0 ? n - 1 : i - 1;
-    if (edge_toggles(v[i], v[j], q)) inside = !inside;
+  if (q.y() >= ix.y_min && q.y() <= ix.y_max) {
+    const int b = ring_bucket(q.y(), ix.y_min, ix.inv_h, ix.buckets);
+    bool inside = false;
+    for (int k = ix.start[static_cast<std::size_t>(b)]; k < ix.start[static_cast<std::size_t>(b) + 1]; ++k) {
+      const std::size_t i = static_cast<std::size_t>(ix.edges[static_cast<std::size_t>(k)]);
+      const std::size_t j = i == 0 ? n - 1 : i - 1;
+      if (edge_toggles(v[i], v[j], q)) inside = !inside;
+    }
+    if (inside) return true;
   }
-  return inside;
+  // Boundary-inclusive whatever the frame's orientation: within tol of an edge (listed in the buckets of
+  // [q.y - tol, q.y + tol]) is inside.
+  const int b0 = ring_bucket(q.y() - tol, ix.y_min, ix.inv_h, ix.buckets), b1 = ring_bucket(q.y() + tol, ix.y_min, ix.inv_h, ix.buckets);
+  for (int b = b0; b <= b1; ++b)
+    for (int k = ix.start[static_cast<std::size_t>(b)]; k < ix.start[static_cast<std::size_t>(b) + 1]; ++k) {
+      const std::size_t i = static_cast<std::size_t>(ix.edges[static_cast<std::size_t>(k)]);
+      const std::size_t j = i == 0 ? n - 1 : i - 1;
+      if (cf::geometry::point_segment_distance(q, v[i], v[j]) <= tol) return true;
+    }
+  return false;
 }
 
 void SceneContext::build_lane_grid() {
@@ -322,6 +335,10 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       g.area.vertices.insert(g.area.vertices.end(), lane.right.polyline.rbegin(), lane.right.polyline.rend());
     }
     g.box = aabb_of(g.area.vertices);
+    if (g.box.min.x() <= g.box.max.x()) {  // lanes_at is boundary-inclusive within kOnBoundary_m
+      g.box.min.array() -= cf::geometry::tolerance::kOnBoundary_m;
+      g.box.max.array() += cf::geometry::tolerance::kOnBoundary_m;
+    }
     {
       RingIndex ix;
       const auto& v = g.area.vertices;

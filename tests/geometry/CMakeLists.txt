@@ -4,6 +4,7 @@ add_executable(test_geometry
   test_crossing.cpp
   test_drivable.cpp
   test_frenet.cpp
+  test_line_gap.cpp
   test_obstacles.cpp
   test_polygon.cpp
   test_rollout.cpp)

@@ -211,3 +211,38 @@ TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
 
 }  // namespace
 }  // namespace cf::geometry
+
+namespace cf::geometry {
+namespace {
+
+// Adjacent polygons with a T-junction on their shared edge (B's left edge has a vertex at its middle, A's right
+// edge does not) and a second pair offset by 0.4 mm (a digitising gap below the 1 mm weld tolerance), moved by
+// random rigid motions with UTM-like offsets: the welded union never has a sliver gap, so a box straddling the
+// shared edges keeps its clearance 1.5 m (to the top and bottom edges) in every frame.
+TEST(DrivableProperty, WeldClosesMicroGapsUnderRigidMotion) {
+  test::Rng rng(0x5eed0a01);
+  for (int c = 0; c < 60; ++c) {
+    const double th = rng.uniform(-3.14159, 3.14159);
+    const Eigen::Rotation2Dd R(th);
+    const Eigen::Vector2d T = c % 2 ? Eigen::Vector2d(5.0e5 + rng.uniform(0, 1e4), 4.3e6 + rng.uniform(0, 1e4))
+                                    : Eigen::Vector2d(rng.uniform(-100, 100), rng.uniform(-100, 100));
+    auto mv = [&](std::vector<Eigen::Vector2d> v) {
+      for (auto& p : v) p = R * p + T;
+      return Polygon2{v};
+    };
+    const Polygon2 a = mv({{0, 0}, {10, 0}, {10, 4}, {0, 4}});
+    const Polygon2 b = mv({{10, 0}, {20, 0}, {20, 4}, {10, 4}, {10, 2}});
+    const Polygon2 c2 = mv({{20.0004, 0}, {30, 0}, {30, 4}, {20.0004, 4}});  // 0.4 mm gap to b
+    const DrivableArea area({PolygonWithHoles2{a, {}}, PolygonWithHoles2{b, {}}, PolygonWithHoles2{c2, {}}});
+    SCOPED_TRACE("case " + std::to_string(c) + " angle " + repr(th) + " offset " + repr(T));
+    ASSERT_EQ(area.polygons().size(), 1u);
+    EXPECT_TRUE(area.polygons()[0].holes.empty());
+    for (const double x : {10.0, 20.0, 20.0002}) {
+      const OrientedBox box{R * Eigen::Vector2d(x, 2) + T, wrap_angle(th), 1.0, 0.5};
+      EXPECT_NEAR(area.inset_clearance(box), 1.5, 1e-6) << "box at x = " << x;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cf::geometry

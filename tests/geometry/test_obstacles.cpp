@@ -63,8 +63,10 @@ TEST(Obstacles, PedestrianCrossingBetweenDenseStatesIsCaught) {
   const OrientedBox ped{{11.5, -31.5}, std::numbers::pi / 2, 0.25, 0.25};
   const ObstacleField field({linear_track(ped, {0, 30}, 41)}, 100000);
   const ClearanceResult r = field.clearance(ego);
-  EXPECT_GT(r.min_distance_m, 0.0);  // no dense state overlaps...
-  ASSERT_TRUE(r.first_contact_us.has_value());  // ...but the sweep finds the contact
+  for (std::size_t k = 0; k < ego.states.size(); ++k)  // no dense state overlaps...
+    EXPECT_FALSE(overlaps(ego.states[k].box, field.track(0).boxes[k]));
+  EXPECT_EQ(r.min_distance_m, 0.0);             // ...but the minimum in continuous time is 0
+  ASSERT_TRUE(r.first_contact_us.has_value());  // ...and the sweep finds the contact
   // Contact starts when the pedestrian's far edge reaches y = -1: -31.5 + 0.25 + 30 t = -1 -> t = 1.0083 s.
   EXPECT_EQ(*r.first_contact_us, 1009000);
   EXPECT_EQ(r.contact_track, 0);
@@ -118,7 +120,10 @@ TEST(ObstaclesProperty, SweepMissesNoFastCrossing) {
                  ", ped " + repr(ped) + " vel " + repr(vel));
     if (brute) {
       ++brute_hits;
-      if (r.min_distance_m > 0.0) ++between_dense;
+      bool dense_hit = false;
+      for (std::size_t k = 0; k < ego.states.size(); ++k) dense_hit = dense_hit || overlaps(ego.states[k].box, tr.boxes[k]);
+      if (!dense_hit) ++between_dense;
+      EXPECT_EQ(r.min_distance_m, 0.0);  // the continuous minimum sees the overlap too
       ASSERT_TRUE(r.first_contact_us.has_value());
       EXPECT_LE(*r.first_contact_us, *brute);
     }
@@ -135,38 +140,85 @@ TEST(ObstaclesProperty, SweepMissesNoFastCrossing) {
   EXPECT_GT(between_dense, 20);  // collisions the dense states alone would miss
 }
 
-// Property: the clearance is the exact minimum over all tracks and dense states (brute force), and the
-// closest track / time are the first ones in (track, time) order.
-TEST(ObstaclesProperty, ClearanceEqualsBruteForceMinimum) {
+// A turning ego: reference poses on an arc (yaw rate w), rolled out on the dense grid.
+Rollout turning_ego(test::Rng& rng) {
+  const double x0 = rng.uniform(-5, 5), y0 = rng.uniform(-5, 5), yaw0 = rng.uniform(-3, 3);
+  const double v = rng.uniform(0, 12), w = rng.uniform(-0.8, 0.8);
+  std::vector<std::int64_t> t;
+  std::vector<Pose2> p;
+  std::vector<double> sp;
+  Eigen::Vector2d pos(x0, y0);
+  double yaw = yaw0;
+  for (int k = 0; k <= 8; ++k) {
+    t.push_back(k * 500000);
+    p.push_back(Pose2{pos, wrap_angle(yaw)});
+    sp.push_back(v);
+    pos += 0.5 * v * Eigen::Vector2d(std::cos(yaw + 0.25 * w), std::sin(yaw + 0.25 * w));
+    yaw += 0.5 * w;
+  }
+  return rollout_footprint(t, p, sp, 4.0, 2.0, rng.uniform(-1, 1));
+}
+
+// A track moving at constant velocity and yaw rate.
+BoxTrack turning_track(test::Rng& rng, int n) {
+  BoxTrack tr;
+  OrientedBox b = test::random_box(rng, 40, 2.5);
+  const Eigen::Vector2d vel(rng.uniform(-10, 10), rng.uniform(-10, 10));
+  const double w = rng.bits() % 2 ? rng.uniform(-1.5, 1.5) : 0.0;
+  for (int k = 0; k < n; ++k) {
+    tr.boxes.push_back(b);
+    tr.velocity_mps.push_back(vel);
+    b.center += 0.1 * vel;
+    b.yaw_rad = wrap_angle(b.yaw_rad + 0.1 * w);
+  }
+  return tr;
+}
+
+// Property: the clearance is the minimum in continuous time (both boxes moving by interpolate_box between the
+// dense states) to 1 mm: never above a brute force sampled every 0.25 ms by more than 1e-4 m, never below the
+// true minimum (the sampled minimum minus the motion within half a sample); never above the dense minimum.
+TEST(ObstaclesProperty, ClearanceEqualsContinuousBruteForceMinimum) {
   test::Rng rng(0x5eed0202);
-  for (int c = 0; c < 200; ++c) {
-    const Rollout ego = straight_ego(rng.uniform(-5, 5), rng.uniform(-5, 5), rng.uniform(-3, 3), rng.uniform(0, 12));
+  int between = 0;
+  for (int c = 0; c < 80; ++c) {
+    const Rollout ego = turning_ego(rng);
     std::vector<BoxTrack> tracks;
-    const int m = 1 + static_cast<int>(rng.bits() % 30);
-    for (int i = 0; i < m; ++i)
-      tracks.push_back(linear_track(test::random_box(rng, 40, 2.5), {rng.uniform(-10, 10), rng.uniform(-10, 10)},
-                                    30 + static_cast<int>(rng.bits() % 15)));
+    const int m = 1 + static_cast<int>(rng.bits() % 10);
+    for (int i = 0; i < m; ++i) tracks.push_back(turning_track(rng, 30 + static_cast<int>(rng.bits() % 15)));
     std::vector<char> mask(tracks.size());
     for (auto& x : mask) x = rng.bits() % 4 != 0;
-    double best = std::numeric_limits<double>::infinity();
-    int bt = -1;
-    std::int64_t btime = 0;
+    double dense = std::numeric_limits<double>::infinity(), brute = dense, slack = 0.0;
+    constexpr int kSub = 400;  // 0.25 ms
     for (std::size_t i = 0; i < tracks.size(); ++i) {
       if (!mask[i]) continue;
-      for (std::size_t k = 0; k < std::min(ego.states.size(), tracks[i].boxes.size()); ++k) {
-        const double d = distance(ego.states[k].box, tracks[i].boxes[k]);
-        if (d < best) best = d, bt = static_cast<int>(i), btime = ego.states[k].t_us;
+      const std::size_t n = std::min(ego.states.size(), tracks[i].boxes.size());
+      for (std::size_t k = 0; k < n; ++k) dense = std::min(dense, distance(ego.states[k].box, tracks[i].boxes[k]));
+      for (std::size_t k = 0; k + 1 < n; ++k) {
+        const auto &e0 = ego.states[k].box, &e1 = ego.states[k + 1].box, &a0 = tracks[i].boxes[k], &a1 = tracks[i].boxes[k + 1];
+        const double lip = ((e1.center - e0.center) - (a1.center - a0.center)).norm() +
+                           std::hypot(e0.half_length_m, e0.half_width_m) * std::abs(wrap_angle(e1.yaw_rad - e0.yaw_rad)) +
+                           std::hypot(a0.half_length_m, a0.half_width_m) * std::abs(wrap_angle(a1.yaw_rad - a0.yaw_rad));
+        for (int j = 0; j <= kSub; ++j) {
+          const double f = static_cast<double>(j) / kSub;
+          const double d = distance(interpolate_box(e0, e1, f), interpolate_box(a0, a1, f));
+          if (d < brute) brute = d, slack = 0.5 * lip / kSub;
+        }
       }
     }
     const ObstacleField field(tracks, 100000);
     const ClearanceResult r = field.clearance(ego, &mask);
     SCOPED_TRACE("case " + std::to_string(c));
-    EXPECT_EQ(r.min_distance_m, best);
-    EXPECT_EQ(r.track, bt);
-    if (bt >= 0) EXPECT_EQ(r.t_us, btime);
-    // Invariance under a common rigid motion.
+    if (!std::isfinite(dense)) {
+      EXPECT_EQ(r.min_distance_m, dense);
+      continue;
+    }
+    EXPECT_LE(r.min_distance_m, dense);
+    EXPECT_LE(r.min_distance_m, brute + tolerance::kContinuousMin_m + 1e-12);
+    EXPECT_GE(r.min_distance_m, brute - slack - 1e-9);
+    if (r.min_distance_m < dense - 1e-3) ++between;
+    // Invariance under a common rigid motion (UTM-like offset).
     const Eigen::Rotation2Dd R(0.7);
-    const Eigen::Vector2d T(123.4, -56.7);
+    const Eigen::Vector2d T(5.0e5, 4.3e6);
     auto move = [&](OrientedBox b) {
       b.center = R * b.center + T;
       b.yaw_rad = wrap_angle(b.yaw_rad + 0.7);
@@ -178,8 +230,33 @@ TEST(ObstaclesProperty, ClearanceEqualsBruteForceMinimum) {
     for (auto& tr : tracks2)
       for (auto& b : tr.boxes) b = move(b);
     const ClearanceResult r2 = ObstacleField(tracks2, 100000).clearance(ego2, &mask);
-    if (bt >= 0) EXPECT_NEAR(r2.min_distance_m, r.min_distance_m, 1e-9);
-    else EXPECT_EQ(r2.min_distance_m, std::numeric_limits<double>::infinity());
+    EXPECT_NEAR(r2.min_distance_m, r.min_distance_m, 1e-6);
+  }
+  EXPECT_GT(between, 10);  // minima the dense states alone read more than 1 mm high
+}
+
+// Property: first_prefix_below agrees with the continuous clearance of the prefixes.
+TEST(ObstaclesProperty, FirstPrefixBelowMatchesPrefixClearance) {
+  test::Rng rng(0x5eed0203);
+  for (int c = 0; c < 60; ++c) {
+    const Rollout ego = turning_ego(rng);
+    std::vector<BoxTrack> tracks;
+    for (int i = 0; i < 6; ++i) tracks.push_back(turning_track(rng, 41));
+    const ObstacleField field(tracks, 100000);
+    const double thr = rng.uniform(0.2, 6.0);
+    const std::size_t n = field.first_prefix_below(ego, thr);
+    SCOPED_TRACE("case " + std::to_string(c) + " threshold " + repr(thr));
+    auto prefix_min = [&](std::size_t len) {
+      Rollout p = ego;
+      p.states.resize(len);
+      return field.clearance(p).min_distance_m;
+    };
+    if (n == 0) {
+      EXPECT_GE(prefix_min(ego.states.size()), thr - tolerance::kContinuousMin_m);
+    } else {
+      EXPECT_LT(prefix_min(n), thr + tolerance::kContinuousMin_m);
+      if (n > 1) EXPECT_GE(prefix_min(n - 1), thr - tolerance::kContinuousMin_m);
+    }
   }
 }
 

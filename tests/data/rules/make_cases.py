@@ -267,9 +267,43 @@ tr6 = straight(15.0, 0.0, 6.0)
 case(R, "yellow_can_stop", "yellow, 11.6 m at 6 m/s needs 1.55 m/s^2 <= 3: treated as red",
      stop_scene("stop_yellow_stop", [{"t_us": -500000, "state": "yellow"}]), tr6,
      {"verdict": "fail", "measured": STOP_X - (15.0 + 24.0 + REF_TO_FRONT), "tolerance": 1e-6})
-case(R, "red_turns_green", "red until 1.0 s then green: crossing at 1.9 s is fine",
+case(R, "red_turns_green", "red until 1.0 s then green: crossing at 1.9 s is fine (minimum over [0, 1.0] in continuous time)",
      stop_scene("stop_red_green", [{"t_us": -1000000, "state": "red"}, {"t_us": 1000000, "state": "green"}]), tr6,
-     {"verdict": "pass", "measured": STOP_X - (15.0 + 6.0 * 0.9 + REF_TO_FRONT), "tolerance": 1e-6})
+     {"verdict": "pass", "measured": STOP_X - (15.0 + 6.0 * 1.0 + REF_TO_FRONT), "tolerance": 1e-6})
+# An ego that stands within the margin (SUMO stops with the bumper at the line) and does not move forward passes.
+case(R, "stopped_at_line", "red for the whole horizon, ego stopped with its bumper on the line: passes, gap 0 recorded",
+     stop_scene("stop_at_line", ego_x=STOP_X - REF_TO_FRONT, ego_v=0.0), straight(STOP_X - REF_TO_FRONT, 0.0, 0.0),
+     {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
+case(R, "creep", "red, ego starts 0.5 m before the line and creeps 0.3 m: fails (moved forward within the margin)",
+     stop_scene("stop_creep", ego_x=STOP_X - 0.5 - REF_TO_FRONT, ego_v=0.075),
+     straight(STOP_X - 0.5 - REF_TO_FRONT, 0.0, 0.075),
+     {"verdict": "fail", "measured": 0.2, "tolerance": 1e-6,
+      # level = min(1.0, 0.5 - 1 mm): below it from t = 1/75 s, inside the first dense interval.
+      "first_violation_us": 100000})
+# Oblique line: the left front corner (y = -1) crosses while the bumper midpoint stays 4.9 cm before the line.
+OA, OB = (STOP_X - 0.3, -1.75), (STOP_X + 0.3, 1.75)
+def oblique_gap(q):
+    ux, uy = OB[0] - OA[0], OB[1] - OA[1]
+    n = math.hypot(ux, uy)
+    nx, ny = uy / n, -ux / n
+    return (OA[0] - q[0]) * nx + (OA[1] - q[1]) * ny
+s = stop_scene("stop_oblique")
+s["map"]["stop_lines"][0]["line"] = [list(OA), list(OB)]
+tr_ob, _ = stop_at(15.0, 6.0, STOP_X - 0.05)
+front = STOP_X - 0.05
+case(R, "oblique_corner", "oblique red line, margin 0: the bumper corner crosses, the midpoint (gap %.4f m) does not"
+     % oblique_gap((front, 0.0)), s, tr_ob,
+     {"verdict": "fail", "measured": min(oblique_gap((front, 1.0)), oblique_gap((front, -1.0))), "tolerance": 1e-9},
+     thresholds={"stop_line": {"min_stop_distance_m": 0.0}})
+# A 0.1 s red phase [0.25, 0.35) holding one dense state (0.3 s, where the bumper is exactly on the line): the ego
+# creeps 1.5 cm across during it. Only the continuous-time gap sees the motion (0.75 cm before -> 0.75 cm across).
+V_CREEP = 0.15
+x_creep = STOP_X - (0.0075 + V_CREEP * 0.25) - REF_TO_FRONT
+case(R, "short_red_creep", "red for 0.1 s between green phases, 1.5 cm creep across the line during it",
+     stop_scene("stop_short_red", [{"t_us": -1000000, "state": "green"}, {"t_us": 250000, "state": "red"},
+                                   {"t_us": 350000, "state": "green"}], ego_x=x_creep, ego_v=V_CREEP),
+     straight(x_creep, 0.0, V_CREEP),
+     {"verdict": "fail", "measured": -0.0075, "tolerance": 1e-9, "first_violation_us": 300000})
 # Stop sign: stop 1.1 m before, wait, then go.
 def stop_and_go(x0, v0, stop_front_x, t_go):
     s_ = stop_front_x - (x0 + REF_TO_FRONT)

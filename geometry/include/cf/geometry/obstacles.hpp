@@ -41,23 +41,33 @@ class ObstacleField {
   const BoxTrack& track(std::size_t i) const;
 
   /// Minimum distance between the ego rollout and the tracks (only those with mask[i] != 0 when a mask is
-  /// given), plus the first swept contact. Exact minimum over the dense states; contact detection between
-  /// dense states is tunnelling-free (swept hulls, refined by bisection where they hit).
+  /// given), plus the first swept contact. The minimum is taken in continuous time: over the dense states
+  /// exactly, and between them (both boxes moving by interpolate_box) by Lipschitz branch and bound, an
+  /// attained distance at most tolerance::kContinuousMin_m above the true minimum (t_us then lies between
+  /// dense states). Contact detection between dense states is tunnelling-free (swept hulls, refined by
+  /// bisection where they hit).
   ClearanceResult clearance(const Rollout& ego, const std::vector<char>* mask = nullptr) const;
 
-  /// The shortest prefix length n (1 <= n <= states) such that clearance() of the rollout cut to its first
-  /// n dense states has min_distance_m < threshold_m, or 0 when even the whole rollout stays at or above
-  /// it. Exactly what bisecting clearance() over prefixes gives, without copying the prefixes or running
-  /// their contact searches.
+  /// The shortest prefix length n (1 <= n <= states) such that the rollout cut to its first n dense states
+  /// comes closer than threshold_m to a track, at a dense state or between two (continuous time), or 0 when
+  /// even the whole rollout stays at or above it.
   std::size_t first_prefix_below(const Rollout& ego, double threshold_m, const std::vector<char>* mask = nullptr) const;
+
+  /// The largest sagitta r (1 - cos(dyaw / 2)) of track i's dense intervals: between two dense states its
+  /// box stays within this of the convex hull of the two end boxes (for broad phases on dense-state boxes).
+  double sweep_slack_m(std::size_t track) const;
 
  private:
   struct Impl;
   struct EgoView;
   void min_distance(const EgoView& ego, const std::vector<char>* mask, ClearanceResult& res,
                     std::vector<double>* memo = nullptr) const;
+  void min_between_states(const EgoView& ego, const std::vector<char>* mask, ClearanceResult& res) const;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The largest sagitta of a rollout's dense intervals (see ObstacleField::sweep_slack_m).
+double sweep_slack_m(const Rollout& ego);
 
 /// Time to collision under constant velocity: both boxes are translated along their velocities in steps of
 /// `step_s` up to `horizon_s`; returns the first time (s, a multiple of step_s, 0 if they overlap now) at

@@ -37,4 +37,15 @@ Rollout rollout_footprint(const std::vector<std::int64_t>& t_us, const std::vect
                           const std::vector<double>& speed_mps, double length_m, double width_m,
                           double ref_to_center_m, const RolloutOptions& opt = {});
 
+/// The box between two consecutive dense states, at fraction f of the interval (0 <= f <= 1): centre
+/// linear, yaw along the shortest arc, extents linear. This is the motion model of every continuous-time
+/// query of cf_geometry (swept contact, exact minima between dense states). f = 0 gives `a` and f = 1 gives
+/// `b` exactly.
+OrientedBox interpolate_box(const OrientedBox& a, const OrientedBox& b, double f);
+
+/// The rollout's state at any time 0 <= t_us <= horizon (clamped outside): the box interpolated between
+/// the dense states around t (interpolate_box), the speed linearly. Exactly states[k] at t = k * substep_us.
+/// Precondition: non-empty rollout (throws GeometryError otherwise).
+RolloutState state_at(const Rollout& r, std::int64_t t_us);
+
 }  // namespace cf::geometry

@@ -7,6 +7,18 @@ namespace cf::geometry::tolerance {
 inline constexpr double kCoincident_m = 1e-9;
 /// Interval below which a swept-contact refinement stops bisecting (1 ms, the brute-force reference step).
 inline constexpr long long kRefine_us = 1000;
+/// Continuous-time minima between dense states (clearance) are found by branch and bound to this accuracy
+/// (m): the reported minimum is an attained distance, at most this much above the true minimum.
+inline constexpr double kContinuousMin_m = 1e-4;
+/// traffic.stop_line: the ego "moves forward" towards a line when its front-edge gap shrinks by more than
+/// this (m) while a stop is required (an ego standing still within the margin passes).
+inline constexpr double kStopLineForward_m = 1e-3;
+/// Lane membership is boundary-inclusive: a point within this distance (m) of a lane's outline counts as
+/// inside that lane, whatever the orientation of the frame (a centre on a shared lane line is in both).
+inline constexpr double kOnBoundary_m = 1e-6;
+/// Drivable polygons are welded before their union: vertices within this distance (m) of a vertex or an
+/// edge of another polygon are snapped onto it, so rounding never opens a gap between adjacent polygons.
+inline constexpr double kWeld_m = 1e-3;
 /// Default sub-step of the dense rollout between 0.5 s samples (s); the sweep is exact at contact anyway.
 inline constexpr long long kDefaultSubstep_us = 100000;
 

@@ -124,7 +124,8 @@ class SceneContext {
   const std::vector<LaneGeo>& lanes() const { return lanes_; }
   /// Index into lanes() of the lane with this id, or nullopt.
   std::optional<std::size_t> lane_by_id(const std::string& id) const;
-  /// Indices into lanes() of the lanes whose area contains q (boundary counts as inside), ascending.
+  /// Indices into lanes() of the lanes whose area contains q, ascending. Boundary-inclusive whatever the
+  /// frame: q within tolerance::kOnBoundary_m of a lane outline is in that lane.
   void lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& out) const;
   /// Among lanes containing q, the one whose direction is closest to `yaw_rad` (bidirectional lanes
   /// match either way); ties broken by lane id. nullopt when q is in no lane.
