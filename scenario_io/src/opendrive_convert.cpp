@@ -297,7 +297,8 @@ class Converter {
   void add_zones();
   void add_objects();
   void add_signals();
-  std::vector<std::string> signal_lanes(const odr::Road& road, const odr::Signal& s) const;
+  std::vector<std::string> signal_lanes(const odr::Road& road, const odr::Signal& s, bool use_orientation = true) const;
+  std::vector<std::string> predecessors_of(const std::vector<std::string>& lanes) const;
   std::optional<std::pair<Polyline2, std::vector<std::string>>> line_across(const odr::Road& road, double s,
                                                                             const std::vector<std::string>& lanes) const;
 
@@ -544,7 +545,7 @@ void Converter::add_objects() {
   }
 }
 
-std::vector<std::string> Converter::signal_lanes(const odr::Road& road, const odr::Signal& s) const {
+std::vector<std::string> Converter::signal_lanes(const odr::Road& road, const odr::Signal& s, bool use_orientation) const {
   std::vector<std::string> out;
   const std::size_t si = road.section_at(s.s_m);
   const auto& sec = road.sections[si];
@@ -559,7 +560,7 @@ std::vector<std::string> Converter::signal_lanes(const odr::Road& road, const od
         for (const auto& v : s.validity) ok = ok || (lane.id >= v.from_lane && lane.id <= v.to_lane);
         if (!ok) continue;
       }
-      if (!it->second.bidir) {
+      if (use_orientation && !it->second.bidir) {
         if (s.orientation == "+" && !it->second.forward) continue;
         if (s.orientation == "-" && it->second.forward) continue;
       }
@@ -567,6 +568,14 @@ std::vector<std::string> Converter::signal_lanes(const odr::Road& road, const od
     }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::vector<std::string> Converter::predecessors_of(const std::vector<std::string>& lanes) const {
+  std::set<std::string> out;
+  for (const auto& l : out_.lanes)
+    for (const auto& succ : l.successors)
+      if (std::find(lanes.begin(), lanes.end(), succ) != lanes.end()) out.insert(l.id);
+  return {out.begin(), out.end()};
 }
 
 enum class SignalKind { kLight, kStop, kYield, kOther };
@@ -591,6 +600,7 @@ void Converter::add_signals() {
     const odr::Road* road;
     double s;
     std::vector<std::string> lanes;
+    std::vector<std::string> line_lanes;  // the stop line's lanes (empty: `lanes`)
   };
   std::vector<Derived> derived;
   for (const auto& [rid, road] : m_.roads) {
@@ -599,7 +609,31 @@ void Converter::add_signals() {
       if (ot == originals.end()) continue;  // dangling reference
       const SignalKind kind = signal_kind(*ot->second);
       if (kind == SignalKind::kOther) continue;
-      const std::vector<std::string> lanes = signal_lanes(road, s);
+      std::vector<std::string> lanes = signal_lanes(road, s);
+      if (lanes.empty() && road.is_connecting()) {
+        // CARLA towns: the light's <signal> on the approach road selects no lane (validity 0..0), and its
+        // references on the connecting roads name their lanes by validity with an orientation that does not
+        // match their travel direction. Such a reference controls the lanes its validity names; they are
+        // stopped at their entry (the junction end of the incoming lanes).
+        lanes = signal_lanes(road, s, false);
+        for (const bool fwd : {true, false}) {
+          std::vector<std::string> group;
+          for (const auto& id : lanes)
+            if (info_.at(id).forward == fwd) group.push_back(id);
+          if (group.empty()) continue;
+          const auto& sec = road.sections[info_.at(group.front()).section];
+          std::vector<std::string> line_lanes = predecessors_of(group);
+          line_lanes.insert(line_lanes.end(), group.begin(), group.end());
+          std::sort(line_lanes.begin(), line_lanes.end());
+          derived.push_back({s.id, kind, &road, fwd ? sec.s0_m : sec.s1_m, group, line_lanes});
+        }
+        if (kind == SignalKind::kLight) {
+          scene::Signal& sig = signals["signal:" + s.id];
+          sig.id = "signal:" + s.id;
+          sig.controlled_lanes.insert(sig.controlled_lanes.end(), lanes.begin(), lanes.end());
+        }
+        continue;
+      }
       if (kind == SignalKind::kLight) {
         scene::Signal& sig = signals["signal:" + s.id];
         sig.id = "signal:" + s.id;
@@ -609,7 +643,7 @@ void Converter::add_signals() {
           sig.position = Pose2{road.world(s.s_m, s.t_m), wrap_angle(yaw)};
         }
       }
-      if (!lanes.empty()) derived.push_back({s.id, kind, &road, s.s_m, lanes});
+      if (!lanes.empty()) derived.push_back({s.id, kind, &road, s.s_m, lanes, {}});
     }
   }
   for (auto& [id, sig] : signals) {
@@ -619,13 +653,24 @@ void Converter::add_signals() {
   }
   // Explicit StopLine objects take the control of the light they precede; the rest are derived below.
   add_objects();
-  std::set<std::string> used_ids;
+  std::set<std::string> used_ids, entry_keys;
   for (const auto& sl : out_.stop_lines) used_ids.insert(sl.id);
   for (const Derived& d : derived) {
     const std::string sid = "signal:" + d.signal_id;
     if (d.kind == SignalKind::kLight && explicit_stop_signals_.count(sid)) continue;
     auto line = line_across(*d.road, d.s, d.lanes);
     if (!line) continue;
+    if (!d.line_lanes.empty()) {
+      // One entry line per signal and approach: the connecting roads leaving one incoming lane share it.
+      std::string incoming, all;
+      for (const auto& l : d.line_lanes) {
+        all += l + ",";
+        if (!info_.at(l).road->is_connecting()) incoming += l + ",";
+      }
+      const std::string key = "signal:" + d.signal_id + "|" + (incoming.empty() ? all : incoming);
+      if (!entry_keys.insert(key).second) continue;
+      line->second = d.line_lanes;
+    }
     std::string id = "stop:" + d.signal_id + "/road:" + d.road->id;
     for (int k = 2; used_ids.count(id); ++k) id = "stop:" + d.signal_id + "/road:" + d.road->id + "#" + std::to_string(k);
     used_ids.insert(id);

@@ -509,3 +509,24 @@ TEST(OpenDriveEsmini, Fabriksgatan) {
 }
 
 }  // namespace
+
+// The CARLA town light pattern: the <signal> selects no lane, its <signalReference> on the connecting road
+// names lane 1 with an orientation against its travel; the light controls that lane and stops it at its entry.
+TEST(OpenDriveSignals, CarlaReferenceOnConnectingRoadGivesEntryStopLine) {
+  const auto m = cf::io::to_scene_map(read_ok(kData + "carla_signal_refs.xodr"), OpenDriveOptions{});
+  ASSERT_EQ(m.signals.size(), 1u);
+  EXPECT_EQ(m.signals[0].id, "signal:7");
+  EXPECT_EQ(m.signals[0].controlled_lanes, (std::vector<std::string>{"road:2/sec:0/lane:1"}));
+  ASSERT_EQ(m.stop_lines.size(), 1u);
+  const auto& sl = m.stop_lines[0];
+  EXPECT_EQ(sl.id, "stop:7/road:2");
+  EXPECT_EQ(sl.control, cf::scene::StopControl::kSignal);
+  EXPECT_EQ(sl.signal_id, std::optional<std::string>("signal:7"));
+  // The approach lane (so the stop-line rule sees the ego coming) and the connecting lane it enters.
+  EXPECT_EQ(sl.lane_ids, (std::vector<std::string>{"road:1/sec:0/lane:-1", "road:2/sec:0/lane:1"}));
+  ASSERT_EQ(sl.line.size(), 2u);
+  EXPECT_NEAR(sl.line[0].x(), 50.0, 1e-9);  // the entry of road 2's lane 1 (its end in s: it travels -s)
+  EXPECT_NEAR(sl.line[1].x(), 50.0, 1e-9);
+  EXPECT_NEAR(std::min(sl.line[0].y(), sl.line[1].y()), -3.5, 1e-9);
+  EXPECT_NEAR(std::max(sl.line[0].y(), sl.line[1].y()), 0.0, 1e-9);
+}
