@@ -1,5 +1,6 @@
 // safety.clearance (Algorithm 1 line 10, "dynamic-object clearance < 0.50 m"): the minimum distance between
-// the ego footprint and any vehicle, pedestrian or cyclist over the dense rollout must be at least
+// the ego footprint and any vehicle, pedestrian or cyclist over the rollout (continuous time: at and between
+// the dense states, ObstacleField::clearance) must be at least
 // thresholds.clearance.min_clearance_m. A swept contact (overlap found between dense states) with ANY agent,
 // static obstacles included, sets the measured clearance to 0, which always fails (the threshold is > 0).
 // Reactive followers (reactive.hpp) are measured on their per-candidate tracks. Every contact is classified
@@ -105,9 +106,14 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
     upper = std::min(upper, cf::geometry::distance(r.states[q].box, box_at(q)));
   }
   mask.assign(n, 0);
-  // The slack only absorbs rounding between the AABB and the exact box distance.
+  // The slack absorbs rounding between the AABB and the exact box distance, and the corner arcs between dense
+  // states (the continuous minimum may lie there, up to both sagittas outside the dense windows).
+  const double ego_slack = cf::geometry::sweep_slack_m(r);
   for (std::size_t i = 0; i < n; ++i)
-    mask[i] = !excluded[agent_of(i)] && lower[i] <= upper + cf::geometry::tolerance::kCoincident_m ? 1 : 0;
+    mask[i] = !excluded[agent_of(i)] &&
+                      lower[i] - ego_slack - field.sweep_slack_m(i) <= upper + cf::geometry::tolerance::kCoincident_m
+                  ? 1
+                  : 0;
   mask[best] = 1;
   return true;
 }
@@ -250,7 +256,8 @@ class ClearanceRule final : public Rule {
     }
     r.verdict = Verdict::kFail;
     // First dense time the clearance drops below the threshold: the minimum over a rollout prefix is
-    // monotone in the prefix length, so bisect on it (per field; the earliest wins).
+    // monotone in the prefix length, so bisect on it (per field; the earliest wins). A minimum reached only
+    // between the last dense states counts at the last state.
     std::optional<std::int64_t> first = ev.contact_us;
     auto first_below = [&](const cf::geometry::ObstacleField& field, const std::vector<char>* mask) {
       const std::size_t lo = field.first_prefix_below(ctx.rollout, thr, mask);
@@ -260,6 +267,7 @@ class ClearanceRule final : public Rule {
     };
     if (ev.dyn_any) first_below(geo.dynamic_field(), &ev.dyn_mask);
     if (ctx.overlay && ctx.overlay->field()) first_below(*ctx.overlay->field(), nullptr);
+    if (!first) first = ctx.rollout.states.back().t_us;
     r.first_violation_us = first;
     r.detail = (ev.contact_us ? "contact with " + contact_id + " (" + r.contacts.front().type +
                                     (r.contacts.front().reactive ? ", reactive follower" : "") + ")"
