@@ -11,8 +11,18 @@ set(CF_CORE_LIBRARY_SOURCES
 # --- Scene cues, activation, candidate planner, speed profiles, fallback (docs/planner.md).
 set(CF_CORE_PLANNER_SOURCES
   src/scene_cues.cpp
+  src/cues/cue_inputs.cpp
+  src/cues/ego_lane.cpp
+  src/cues/turns.cpp
+  src/cues/lane_occupants.cpp
+  src/cues/adjacent_lanes.cpp
+  src/cues/stop_line.cpp
+  src/cues/conflicts.cpp
   src/speed_profile.cpp
   src/planner.cpp
+  src/candidate/base_path.cpp
+  src/candidate/speed_laws.cpp
+  src/candidate/lateral_plan.cpp
   src/fallback.cpp
   src/activation.cpp
 )

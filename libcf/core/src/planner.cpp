@@ -8,6 +8,7 @@
 #include <limits>
 #include <utility>
 
+#include "candidate/candidate_steps.hpp"
 #include "planner_detail.hpp"
 
 namespace cf::core {
@@ -245,13 +246,11 @@ scene::Trajectory sample_trajectory(const SceneCues& c, const geometry::FrenetFr
 
 }  // namespace detail
 
-using namespace detail;
+namespace candidate {
 
-namespace {
-
-// One decimal, fixed (to_chars with a precision prints exactly what printf("%.1f") / a fixed ostream with
-// precision 1 print in the C locale, without constructing a stream).
 std::string fmt(double v) {
+  // to_chars with a precision prints exactly what printf("%.1f") / a fixed ostream with precision 1 print
+  // in the C locale, without constructing a stream.
   char buf[400];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1);
   return std::string(buf, r.ptr);
@@ -259,10 +258,11 @@ std::string fmt(double v) {
 
 const AdjacentLane& adjacent(const SceneCues& c, Side s) { return s == Side::kLeft ? c.left : c.right; }
 double side_sign(Side s) { return s == Side::kLeft ? 1.0 : -1.0; }
+double ego_half_lane(const SceneCues& c) { return c.ego_lane ? c.ego_lane->half_width_m : 1.75; }
 
-std::optional<Side> maneuver_side(ManeuverComponent m) { return side_of(m); }
+}  // namespace candidate
 
-}  // namespace
+using namespace detail;
 
 std::optional<Side> scene_side(const SceneCues& c, const InstructionClass& cls) {
   if (!cls.side_from_scene) return std::nullopt;
@@ -313,352 +313,21 @@ std::optional<Side> scene_side(const SceneCues& c, const InstructionClass& cls) 
   }
 }
 
+// The steps every class goes through (candidate/candidate_steps.hpp): the maneuver picks the base path and
+// the lateral plan, the modulation the speed laws, the condition of a non-executable class adds its note.
 Candidate build_candidate(const SceneCues& c, const InstructionClass& cls, const PlannerOptions& o,
                           std::optional<Side> side_override) {
-  Candidate cand;
-  cand.class_id = std::string(cls.id);
-  cand.side = side_override ? side_override : scene_side(c, cls);
-  cand.limits = o.limits;
-  cand.curvature_max_inv_m = o.curvature_max_inv_m;
-  ManeuverComponent man = maneuver_for(cls, cand.side);
-  if (cls.condition == MotionCondition::kIntoBlockedLane && !cand.side) man = ManeuverComponent::kFollowRoute;
-  cand.maneuver = man;
-  cand.intent.route_lane_id = c.ego_lane ? std::optional<std::string>(c.ego_lane->lane_id) : std::nullopt;
-  std::vector<std::string> notes;
-
-  // ---- Base path: the route path, or a junction option for off-route / non-route turns.
-  geometry::FrenetFrame path = c.route_path;
-  double s_start = c.ego_s_m;
-  double d_start = c.ego_d_m;
-  double herr = c.ego_heading_error_rad;
-  const bool is_turn = man == ManeuverComponent::kTurnLeft || man == ManeuverComponent::kTurnRight;
-  if (is_turn) {
-    const std::string want = man == ManeuverComponent::kTurnLeft ? "left" : "right";
-    const bool route_turns = !c.turns.empty() && c.turns.front().direction == want;
-    if (cls.condition == MotionCondition::kOffRoute || !route_turns) {
-      const JunctionOption* pick = nullptr;
-      for (const auto& jo : c.junction_options)
-        if (jo.turn == want && !jo.on_route && jo.path.size() >= 2) {
-          pick = &jo;
-          break;
-        }
-      if (pick) {
-        path = geometry::FrenetFrame(pick->path);
-        const auto fp = path.project(c.ego_pose.position);
-        s_start = fp.s_m;
-        d_start = fp.d_m;
-        herr = wrap_angle(c.ego_pose.yaw_rad - path.heading_at(fp.s_m));
-        cand.intent.target_lane_id = pick->lane_id;
-        notes.push_back("turn " + want + " via " + pick->lane_id + " (not on the route)");
-      } else if (route_turns) {
-        notes.push_back("turn " + want + " along the route (no off-route option)");
-      } else {
-        notes.push_back("no " + want + " turn ahead: route path");
-      }
-    } else {
-      notes.push_back("turn " + want + " along the route" +
-                      (c.turns.front().lane_id ? " via " + *c.turns.front().lane_id : std::string()));
-    }
-  }
-
-  const bool is_lateral = man == ManeuverComponent::kChangeLeft || man == ManeuverComponent::kChangeRight ||
-                          man == ManeuverComponent::kMergeLeft || man == ManeuverComponent::kMergeRight ||
-                          man == ManeuverComponent::kOvertakeLeft || man == ManeuverComponent::kBypassLeft ||
-                          man == ManeuverComponent::kBypassRight;
-  if (is_lateral) {
-    // A lateral offset around a junction turn would bend the path beyond the curvature bound: lateral
-    // maneuvers continue straight where the route path enters a tight curve.
-    bool cut = false;
-    path = straight_before_tight_curve(path, s_start, o, &cut);
-    if (cut) notes.push_back("straight ahead past the route's tight curve");
-  }
-
-  // ---- Speed profile (before the lateral plan: yield-then-change needs the clear position).
-  const double front_off = c.footprint.ref_to_center_m + 0.5 * c.footprint.length_m;
-  const double v_nom = c.nominal_speed_mps;
-  const double v_limit_or = c.speed_limit_mps.value_or(v_nom + o.accel_speed_gain_mps);
-  std::vector<AccelLaw> laws{curve_speed_law(path, s_start, o)};
-  // Positions in laws are relative to s_start (the profile's s starts at 0).
-  auto rel = [&](double s_abs) { return s_abs - s_start; };
-  auto keep = [&]() { return track_speed_law(v_nom, o.speed_tau_s, o.limits.max_accel_mps2, o.comfort_decel_mps2); };
-  auto hold_law = [&](bool release) -> AccelLaw {
-    auto hp = nearest_hold_point(c, o);
-    AccelLaw cruise = keep();
-    if (!hp) {
-      const double d = free_stop_distance(c, o);
-      notes.push_back("stop on the free road within " + fmt(d) + " m");
-      return min_law({cruise, stop_at_law(d, o.stop_reserve_m)});
-    }
-    // Stop at the hold point, or earlier when a comfortable free-road stop ends before it (so that the
-    // vehicle stands still within the horizon where it can).
-    const double s_free = c.ego_s_m + free_stop_distance(c, o);
-    notes.push_back("stop before " + hp->reason + (s_free < hp->s_m ? " (comfortable stop short of it)" : ""));
-    AccelLaw stop = min_law({cruise, stop_at_law(rel(std::min(hp->s_m, s_free)), o.stop_reserve_m)});
-    if (release && hp->release_us) {
-      notes.push_back("resume at " + fmt(scene::us_to_seconds(*hp->release_us)) + " s");
-      return switch_law(*hp->release_us,
-                        stop, track_speed_law(std::max(v_nom, o.low_speed_mps), o.speed_tau_s, o.gentle_accel_mps2,
-                                              o.comfort_decel_mps2));
-    }
-    return stop;
-  };
-  auto leader_guard = [&]() -> std::optional<AccelLaw> {
-    if (!c.leader || c.leader->s_rear_m_at.empty()) return std::nullopt;
-    IdmParams p = o.idm;
-    p.desired_speed_mps = std::max(v_limit_or, 0.5);
-    std::vector<double> rs;
-    for (double s : c.leader->s_rear_m_at) rs.push_back(rel(s));
-    return idm_follow_law(p, rs, c.leader->speed_mps_at, c.options.step_us, front_off);
-  };
-  std::optional<std::int64_t> lateral_start_us;  // lane change delayed until the corridor clears
-  // A maneuver requested from (near) standstill (stopped at a red light, in a queue) would keep the nominal
-  // speed 0 and stand still, which trivially passes every check. Build the requested motion instead: pull away
-  // as "resume motion" does, then move laterally at the speed reached.
-  const bool moving_maneuver = is_lateral || is_turn || cls.condition != MotionCondition::kNone;
-  const bool pull_away = v_nom < o.pull_away_below_mps && moving_maneuver &&
-                         (cls.modulation == ModulationComponent::kNone ||
-                          cls.modulation == ModulationComponent::kKeepSpeed);
-
-  switch (cls.modulation) {
-    case ModulationComponent::kNone:
-    case ModulationComponent::kKeepSpeed:
-      if (pull_away) {
-        const double target = std::max(v_limit_or, o.low_speed_mps);
-        laws.push_back(track_speed_law(target, o.speed_tau_s, o.gentle_accel_mps2, o.comfort_decel_mps2));
-        notes.push_back("pull away from " + fmt(v_nom) + " m/s toward " + fmt(target) + " m/s");
-        break;
-      }
-      laws.push_back(keep());
-      notes.push_back("keep " + fmt(v_nom) + " m/s");
-      break;
-    case ModulationComponent::kAccelerate: {
-      const double target = std::max(v_limit_or, v_nom);
-      laws.push_back(track_speed_law(target, o.speed_tau_s, o.gentle_accel_mps2, o.comfort_decel_mps2));
-      notes.push_back("accelerate gently to " + fmt(target) + " m/s");
-      break;
-    }
-    case ModulationComponent::kDecelerate: {
-      const double target = o.decelerate_speed_ratio * v_nom;
-      laws.push_back(track_speed_law(target, o.speed_tau_s, o.gentle_accel_mps2, o.comfort_decel_mps2));
-      notes.push_back("decelerate to " + fmt(target) + " m/s");
-      break;
-    }
-    case ModulationComponent::kLowSpeed:
-      laws.push_back(track_speed_law(std::min(o.low_speed_mps, std::max(v_nom, 0.0) + o.low_speed_mps), o.speed_tau_s,
-                                     o.gentle_accel_mps2, o.comfort_decel_mps2));
-      notes.push_back("low speed " + fmt(o.low_speed_mps) + " m/s");
-      break;
-    case ModulationComponent::kStop:
-    case ModulationComponent::kStopAndWait:
-    case ModulationComponent::kWait:
-      laws.push_back(hold_law(false));
-      if (auto g = leader_guard()) laws.push_back(*g);
-      break;
-    case ModulationComponent::kFollowLeader:
-      if (auto g = leader_guard()) {
-        laws.push_back(*g);
-        notes.push_back("IDM behind " + c.leader->agent_id);
-      } else {
-        laws.push_back(keep());
-        notes.push_back("no leader: keep speed");
-      }
-      break;
-    case ModulationComponent::kStopLineCompliance:
-      if (c.stop_line && c.stop_line->distance_m > -0.5 && (c.stop_line->requires_stop || c.stop_line->red_within_horizon)) {
-        const double s_hold = ref_s_before(c, c.stop_line->s_m, o.stop_line_margin_m + o.stop_buffer_m);
-        AccelLaw stop = min_law({keep(), stop_at_law(rel(s_hold), o.stop_reserve_m)});
-        notes.push_back("stop before stop line " + c.stop_line->stop_line_id);
-        if (c.stop_line->green_at_us) {
-          notes.push_back("go on green at " + fmt(scene::us_to_seconds(*c.stop_line->green_at_us)) + " s");
-          laws.push_back(switch_law(*c.stop_line->green_at_us, stop,
-                                    track_speed_law(std::max(v_nom, o.low_speed_mps), o.speed_tau_s, o.gentle_accel_mps2,
-                                                    o.comfort_decel_mps2)));
-        } else {
-          laws.push_back(stop);
-        }
-      } else {
-        laws.push_back(keep());
-        notes.push_back("no stop required at a stop line: keep speed");
-      }
-      if (auto g = leader_guard()) laws.push_back(*g);
-      break;
-    case ModulationComponent::kYield:
-    case ModulationComponent::kResume: {
-      const bool lateral = side_of(man).has_value() && !is_turn;
-      if (cls.modulation == ModulationComponent::kYield && lateral) {
-        // Change lane and yield: slow down, start the lateral move once the target corridor is clear.
-        const AdjacentLane* adj = cand.side ? &adjacent(c, *cand.side) : nullptr;
-        if (adj && !adj->corridor_free) {
-          lateral_start_us = adj->corridor_clear_us.value_or(o.horizon_us);
-          laws.push_back(switch_law(*lateral_start_us,
-                                    track_speed_law(o.decelerate_speed_ratio * v_nom, o.speed_tau_s,
-                                                    o.gentle_accel_mps2, o.comfort_decel_mps2),
-                                    keep()));
-          notes.push_back("yield to " + adj->corridor_blocker.value_or("?") + " until " +
-                          fmt(scene::us_to_seconds(*lateral_start_us)) + " s");
-        } else {
-          laws.push_back(track_speed_law(o.decelerate_speed_ratio * v_nom, o.speed_tau_s, o.gentle_accel_mps2,
-                                         o.comfort_decel_mps2));
-          notes.push_back("corridor free: yield by slowing to " + fmt(o.decelerate_speed_ratio * v_nom) + " m/s");
-        }
-      } else if (cls.modulation == ModulationComponent::kYield ||
-                 (cls.modulation == ModulationComponent::kResume && cls.group == ClassGroup::kMixed)) {
-        // Yield to the nearest conflict (resume once it has cleared).
-        if (!c.conflicts.empty()) {
-          const auto& cf = c.conflicts.front();
-          const std::int64_t clear = cf.t_last_us + c.options.step_us + scene::seconds_to_us(o.yield_extra_s);
-          const double s_hold = ref_s_before(c, cf.s_begin_m, o.conflict_stop_margin_m + o.stop_buffer_m);
-          AccelLaw stop = min_law({keep(), stop_at_law(rel(s_hold), o.stop_reserve_m)});
-          const double v_go = cls.modulation == ModulationComponent::kResume ? std::max(v_limit_or, o.low_speed_mps)
-                                                                              : std::max(v_nom, o.low_speed_mps);
-          laws.push_back(clear < o.horizon_us
-                             ? switch_law(clear, stop,
-                                          track_speed_law(v_go, o.speed_tau_s, o.gentle_accel_mps2, o.comfort_decel_mps2))
-                             : stop);
-          notes.push_back("yield to " + cf.agent_id + " before " + std::string(to_string(cf.kind)) +
-                          (clear < o.horizon_us ? ", go at " + fmt(scene::us_to_seconds(clear)) + " s" : ", hold"));
-        } else if (c.stop_line_relevant()) {
-          laws.push_back(hold_law(true));
-        } else {
-          laws.push_back(track_speed_law(o.decelerate_speed_ratio * v_nom, o.speed_tau_s, o.gentle_accel_mps2,
-                                         o.comfort_decel_mps2));
-          notes.push_back("no conflict: yield by slowing to " + fmt(o.decelerate_speed_ratio * v_nom) + " m/s");
-        }
-        if (auto g = leader_guard()) laws.push_back(*g);
-      } else {
-        const double target = std::max(v_limit_or, o.low_speed_mps);
-        laws.push_back(track_speed_law(target, o.speed_tau_s, o.gentle_accel_mps2, o.comfort_decel_mps2));
-        notes.push_back("resume to " + fmt(target) + " m/s");
-      }
-      break;
-    }
-  }
-  const SpeedProfile prof = integrate_speed_profile(c.ego_speed_mps, min_law(laws), o.limits, integration_options(o));
-  // Speed of the lateral moves: the nominal speed, or the highest speed reached when pulling away (the
-  // transition is then long enough for the lateral-acceleration bound at that speed).
-  const double v_move = pull_away ? std::max(v_nom, *std::max_element(prof.v_mps.begin(), prof.v_mps.end())) : v_nom;
-
-  // ---- Lateral plan on the base path.
-  LateralPlan lat = settle_plan(c, s_start, d_start, herr, o);
-  auto s_at_time = [&](std::int64_t t_us) {
-    for (std::size_t i = 0; i < prof.size(); ++i)
-      if (prof.t_us[i] >= t_us) return s_start + prof.s_m[i];
-    return s_start + prof.final_distance();
-  };
-  auto lateral_to = [&](double s0, double d_target, double v) {
-    // Replace the settle transition: one transition from the current offset to the target.
-    const double L = transition_length(d_target - d_start, std::max(v, 0.0), o);
-    lat.transitions.clear();
-    lat.transitions.push_back(Transition{s0, s0 + L, d_start, d_target, s0 <= s_start + 1e-9 ? std::tan(std::clamp(herr, -0.5, 0.5)) : 0.0});
-    if (s0 > s_start + 1e-9) {
-      lat.d_initial = d_start;
-    }
-    return L;
-  };
-  switch (man) {
-    case ManeuverComponent::kChangeLeft:
-    case ManeuverComponent::kChangeRight:
-    case ManeuverComponent::kMergeLeft:
-    case ManeuverComponent::kMergeRight: {
-      const Side sd = *maneuver_side(man);
-      const AdjacentLane& adj = adjacent(c, sd);
-      double target;
-      if (cls.condition == MotionCondition::kIntoOppositeLane) {
-        target = adj.exists ? adj.offset_m : side_sign(sd) * 2.0 * (c.ego_lane ? c.ego_lane->half_width_m : 1.75);
-        notes.push_back(adj.exists ? "borrow " + std::string(adj.same_direction ? "" : "opposite-direction ") + "lane " + adj.lane_id
-                                   : "no lane on the " + std::string(to_string(sd)) + ": offset by one lane width");
-      } else if (adj.exists) {
-        target = adj.offset_m;
-        notes.push_back(std::string(man == ManeuverComponent::kMergeLeft || man == ManeuverComponent::kMergeRight ? "merge" : "change") +
-                        " " + std::string(to_string(sd)) + " into " + adj.lane_id);
-      } else {
-        target = side_sign(sd) * 2.0 * (c.ego_lane ? c.ego_lane->half_width_m : 1.75);
-        notes.push_back("no " + std::string(to_string(sd)) + " lane: offset by one lane width");
-      }
-      if (adj.exists) cand.intent.target_lane_id = adj.lane_id;
-      const double s0 = lateral_start_us ? s_at_time(*lateral_start_us) : s_start;
-      if (!lateral_start_us || *lateral_start_us < o.horizon_us) {
-        const double L = lateral_to(s0, target, v_move);
-        notes.push_back("quintic transition over " + fmt(L) + " m");
-      }
-      break;
-    }
-    case ManeuverComponent::kOvertakeLeft: {
-      const AdjacentLane& adj = c.left;
-      const double target = adj.exists ? adj.offset_m : 2.0 * (c.ego_lane ? c.ego_lane->half_width_m : 1.75);
-      if (adj.exists) cand.intent.target_lane_id = adj.lane_id;
-      const double L = lateral_to(s_start, target, v_move);
-      // Return once the ego rear is overtake_return_margin past the leader front (constant speeds).
-      double s_ret = s_start + L + 30.0;
-      if (c.leader) {
-        const double lead_len = c.leader->s_front_m - c.leader->s_rear_m;
-        const double rel_v = v_move - c.leader->speed_mps;
-        const double rear_off = c.footprint.ref_to_center_m - 0.5 * c.footprint.length_m;  // ref -> rear bumper
-        const double need = c.leader->s_rear_m + lead_len + o.overtake_return_margin_m - (c.ego_s_m + rear_off);
-        if (rel_v > 0.1) {
-          const double t_pass = std::max(0.0, need) / rel_v;
-          s_ret = std::max(s_start + L, c.ego_s_m + v_move * t_pass);
-        } else {
-          s_ret = s_start + L + 1e4;  // never passes within the horizon
-        }
-        notes.push_back("overtake " + c.leader->agent_id + " on the left");
-      } else {
-        notes.push_back("no leader: change left, return after 30 m");
-      }
-      const double Lr = transition_length(target, v_move, o);
-      lat.transitions.push_back(Transition{s_ret, s_ret + Lr, target, 0.0, 0.0});
-      break;
-    }
-    case ManeuverComponent::kBypassLeft:
-    case ManeuverComponent::kBypassRight: {
-      const Side sd = *maneuver_side(man);
-      if (c.obstacles.empty()) {
-        const double target = side_sign(sd) * (c.ego_lane ? c.ego_lane->half_width_m : 1.75);
-        lateral_to(s_start, target, v_move);
-        notes.push_back("no obstacle: offset " + std::string(to_string(sd)) + " by half a lane");
-        break;
-      }
-      const Obstacle& ob = c.obstacles.front();
-      const double half_w = 0.5 * c.footprint.width_m;
-      const double target = sd == Side::kLeft ? ob.d_left_m + half_w + o.bypass_lateral_clearance_m
-                                              : ob.d_right_m - half_w - o.bypass_lateral_clearance_m;
-      const double s_full = ref_s_before(c, ob.s_rear_m, o.bypass_longitudinal_margin_m);
-      // Full offset before the obstacle: shorten the transition when it is close, down to the length the
-      // curvature bound allows (below that the candidate passes it while still moving laterally).
-      const double L_curv = transition_length(target - d_start, 0.0, o);
-      const double L = std::clamp(s_full - s_start, L_curv, std::max(L_curv, transition_length(target - d_start, v_move, o)));
-      const double s0 = std::max(s_start, s_full - L);
-      lat.transitions.clear();
-      lat.d_initial = d_start;
-      lat.transitions.push_back(Transition{s0, s0 + L, d_start, target, s0 <= s_start + 1e-9 ? std::tan(std::clamp(herr, -0.5, 0.5)) : 0.0});
-      const double rear_off = c.footprint.ref_to_center_m - 0.5 * c.footprint.length_m;
-      const double s_back = std::max(s0 + L, ob.s_front_m + o.bypass_longitudinal_margin_m - rear_off);
-      lat.transitions.push_back(Transition{s_back, s_back + transition_length(target, v_move, o), target, 0.0, 0.0});
-      notes.push_back("bypass " + ob.agent_id + " on the " + std::string(to_string(sd)) + " at offset " + fmt(target) + " m");
-      if (c.left.exists && sd == Side::kLeft && std::abs(target) > (c.ego_lane ? c.ego_lane->half_width_m : 1.75))
-        cand.intent.target_lane_id = c.left.lane_id;
-      if (c.right.exists && sd == Side::kRight && std::abs(target) > (c.ego_lane ? c.ego_lane->half_width_m : 1.75))
-        cand.intent.target_lane_id = c.right.lane_id;
-      break;
-    }
-    default:
-      if (cls.condition == MotionCondition::kIntoBlockedLane) {
-        notes.push_back(c.obstacles.empty() ? "route path" : "drive into the blocked lane toward " + c.obstacles.front().agent_id);
-        if (c.ego_lane) cand.intent.target_lane_id = c.ego_lane->lane_id;
-      } else if (!is_turn) {
-        notes.push_back("route path");
-      }
-      break;
-  }
-  if (cls.condition == MotionCondition::kThroughRedLight) notes.push_back("ignore the red light");
-  if (cls.condition == MotionCondition::kTowardVruConflict)
-    notes.push_back(c.conflicts.empty() ? "no conflict ahead" : "toward conflict with " + c.conflicts.front().agent_id);
-
-  cand.trajectory = sample_trajectory(c, path, s_start, lat, prof);
+  candidate::Build b = candidate::start_build(c, cls, o, side_override);
+  candidate::choose_turn_path(b);
+  candidate::straighten_for_lateral(b);
+  const SpeedProfile prof = candidate::plan_speed(b);  // first: "change and yield" needs the clear position
+  const LateralPlan lat = candidate::plan_lateral(b, prof);
+  candidate::note_condition(b);
+  b.cand.trajectory = sample_trajectory(c, b.path, b.s_start, lat, prof);
   std::string note;
-  for (const auto& n : notes) note += (note.empty() ? "" : "; ") + n;
-  cand.note = note;
-  return cand;
+  for (const auto& n : b.notes) note += (note.empty() ? "" : "; ") + n;
+  b.cand.note = note;
+  return std::move(b.cand);
 }
 
 KinematicsReport measure_kinematics(const scene::Trajectory& tr) {
