@@ -310,78 +310,74 @@ const Json* Collector::array(const Json& j, const std::string& ptr) {
   return &j;
 }
 
-std::optional<Eigen::Vector2d> Collector::point(const Json& j, const std::string& ptr) {
+std::optional<std::vector<double>> Collector::numbers(const Json& j, const std::string& ptr, const char* shape,
+                                                     std::size_t n) {
   if (!j.is_array()) {
-    error(ptr, std::string("expected point [x_m, y_m], got ") + j.type_name());
+    error(ptr, std::string("expected ") + shape + ", got " + j.type_name());
     return std::nullopt;
   }
-  if (j.size() != 2) {
-    error(ptr, "expected point [x_m, y_m] with 2 numbers, got " + std::to_string(j.size()));
+  if (j.size() != n) {
+    error(ptr, std::string("expected ") + shape + " with " + std::to_string(n) + " numbers, got " +
+                   std::to_string(j.size()));
     return std::nullopt;
   }
-  const auto x = number(j[0], child(ptr, std::size_t{0}));
-  const auto y = number(j[1], child(ptr, std::size_t{1}));
-  if (!x || !y) return std::nullopt;
-  return Eigen::Vector2d(*x, *y);
+  std::vector<double> out;
+  for (std::size_t k = 0; k < n; ++k)
+    if (const auto x = number(j[k], child(ptr, k))) out.push_back(*x);
+  if (out.size() != n) return std::nullopt;
+  return out;
+}
+
+std::optional<Eigen::Vector2d> Collector::point(const Json& j, const std::string& ptr) {
+  const auto v = numbers(j, ptr, "point [x_m, y_m]", 2);
+  if (!v) return std::nullopt;
+  return Eigen::Vector2d((*v)[0], (*v)[1]);
 }
 
 std::optional<Pose2> Collector::pose(const Json& j, const std::string& ptr) {
-  if (!j.is_array()) {
-    error(ptr, std::string("expected pose [x_m, y_m, yaw_rad], got ") + j.type_name());
-    return std::nullopt;
-  }
-  if (j.size() != 3) {
-    error(ptr, "expected pose [x_m, y_m, yaw_rad] with 3 numbers, got " + std::to_string(j.size()));
-    return std::nullopt;
-  }
-  const auto x = number(j[0], child(ptr, std::size_t{0}));
-  const auto y = number(j[1], child(ptr, std::size_t{1}));
-  const auto yaw = number(j[2], child(ptr, std::size_t{2}));
-  if (!x || !y || !yaw) return std::nullopt;
+  const auto v = numbers(j, ptr, "pose [x_m, y_m, yaw_rad]", 3);
+  if (!v) return std::nullopt;
   Pose2 p;
-  p.position = Eigen::Vector2d(*x, *y);
-  p.yaw_rad = normalise_yaw(*yaw);
+  p.position = Eigen::Vector2d((*v)[0], (*v)[1]);
+  p.yaw_rad = normalise_yaw((*v)[2]);
   return p;
 }
 
-std::optional<Polyline2> Collector::polyline(const Json& j, const std::string& ptr, std::size_t min_points) {
-  if (!array(j, ptr)) return std::nullopt;
-  Polyline2 out;
-  bool ok = true;
+Collector::PointList Collector::point_list(const Json& j, const std::string& ptr) {
+  PointList out;
+  if (!array(j, ptr)) {
+    out.complete = false;
+    return out;
+  }
   for (std::size_t k = 0; k < j.size(); ++k) {
     const auto p = point(j[k], child(ptr, k));
-    if (!p) {
-      ok = false;
-      continue;
-    }
-    if (!out.empty() && ok && *p == out.back()) {
-      error(child(ptr, k), "point " + std::to_string(k) + " repeats point " + std::to_string(k - 1) +
-                               " (zero-length segment)");
-      ok = false;
-    }
-    out.push_back(*p);
-  }
-  if (!ok) return std::nullopt;
-  if (out.size() < min_points) {
-    error(ptr, "polyline needs at least " + std::to_string(min_points) + " points, got " + std::to_string(out.size()));
-    return std::nullopt;
+    if (!p) out.complete = false;
+    else if (out.complete) out.points.push_back(*p);
   }
   return out;
 }
 
-std::optional<Polygon2> Collector::ring(const Json& j, const std::string& ptr, bool ccw) {
-  if (!array(j, ptr)) return std::nullopt;
-  Polygon2 poly;
-  bool ok = true;
-  for (std::size_t k = 0; k < j.size(); ++k) {
-    const auto p = point(j[k], child(ptr, k));
-    if (!p) {
-      ok = false;
-      continue;
+std::optional<Polyline2> Collector::polyline(const Json& j, const std::string& ptr, std::size_t min_points) {
+  PointList pl = point_list(j, ptr);
+  Polyline2& out = pl.points;
+  for (std::size_t k = 1; k < out.size(); ++k)
+    if (out[k] == out[k - 1]) {
+      error(child(ptr, k), "point " + std::to_string(k) + " repeats point " + std::to_string(k - 1) +
+                               " (zero-length segment)");
+      return std::nullopt;
     }
-    poly.vertices.push_back(*p);
+  if (!pl.complete) return std::nullopt;
+  if (out.size() < min_points) {
+    error(ptr, "polyline needs at least " + std::to_string(min_points) + " points, got " + std::to_string(out.size()));
+    return std::nullopt;
   }
-  if (!ok) return std::nullopt;
+  return std::move(out);
+}
+
+std::optional<Polygon2> Collector::ring(const Json& j, const std::string& ptr, bool ccw) {
+  PointList pl = point_list(j, ptr);
+  if (!pl.complete) return std::nullopt;
+  Polygon2 poly{std::move(pl.points)};
   auto& v = poly.vertices;
   if (v.size() < 3) {
     error(ptr, "polygon needs at least 3 points, got " + std::to_string(v.size()));

@@ -67,6 +67,16 @@ class Collector {
   void require_positive(double value, const std::string& ptr);
 
  private:
+  /// A JSON array of exactly `n` numbers, described as `shape` in the messages ("point [x_m, y_m]").
+  std::optional<std::vector<double>> numbers(const Json& j, const std::string& ptr, const char* shape, std::size_t n);
+  /// The points of an array, each malformed one reported: `points` holds the well-formed points before the
+  /// first malformed one, `complete` whether there was none (false too when `j` is not an array).
+  struct PointList {
+    std::vector<Eigen::Vector2d> points;
+    bool complete = true;
+  };
+  PointList point_list(const Json& j, const std::string& ptr);
+
   struct Pending {
     std::string pointer;
     std::string message;
