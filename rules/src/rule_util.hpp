@@ -106,7 +106,4 @@ inline RuleResult make_result(std::string_view name, double threshold, const cha
   return r;
 }
 
-/// Convex hull (Andrew's monotone chain), counter-clockwise, no repeated points.
-std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts);
-
 }  // namespace cf::rules::detail

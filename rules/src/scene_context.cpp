@@ -9,6 +9,7 @@
 #include "cf/geometry/buckets.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
+#include "cf/scene/convex_hull.hpp"
 #include "rule_util.hpp"
 
 namespace cf::rules {
@@ -94,31 +95,6 @@ bool point_in_ring(const Polygon2& ring, const Eigen::Vector2d& q) {
     if (edge_toggles(v[i], v[j], q)) inside = !inside;
   return inside;
 }
-
-namespace detail {
-std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> h(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
-}  // namespace detail
 
 std::vector<Aabb> window_aabbs(const std::vector<OrientedBox>& boxes, std::size_t per_window) {
   std::vector<Aabb> out;
@@ -429,7 +405,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       VruZone z;
       z.id = "swept:" + g.id;
       z.agent_id = g.id;
-      z.polygon.vertices = detail::convex_hull(std::move(pts));
+      z.polygon.vertices = cf::scene::convex_hull(std::move(pts));
       if (z.polygon.vertices.size() < 3) continue;
       z.box = aabb_of(z.polygon.vertices);
       c.vru_zones_.push_back(std::move(z));

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "cf/io/opendrive.hpp"
+#include "cf/scene/convex_hull.hpp"
 #include "opendrive_detail.hpp"
 
 namespace cf::io {
@@ -246,27 +247,6 @@ Polygon2 make_ccw_polygon(std::vector<Eigen::Vector2d> pts) {
   return Polygon2{ring};
 }
 
-Polygon2 convex_hull(std::vector<Eigen::Vector2d> pts) {
-  std::sort(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
-  pts.erase(std::unique(pts.begin(), pts.end(), [](const auto& a, const auto& b) { return (a - b).norm() < 1e-9; }), pts.end());
-  if (pts.size() < 3) return {};
-  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Eigen::Vector2d> h(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(h[k - 2], h[k - 1], pts[i]) <= 0) --k;
-    h[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && cross(h[k - 2], h[k - 1], pts[i - 1]) <= 0) --k;
-    h[k++] = pts[i - 1];
-  }
-  h.resize(k - 1);
-  return Polygon2{h};
-}
-
 double total_turn(const Polyline2& line) {
   double turn = 0.0;
   for (std::size_t i = 2; i < line.size(); ++i) {
@@ -450,7 +430,7 @@ void Converter::add_zones() {
   for (const auto& [jid, lines] : junction_points_) {
     std::vector<Eigen::Vector2d> pts;
     for (const auto& l : lines) pts.insert(pts.end(), l.begin(), l.end());
-    Polygon2 hull = convex_hull(std::move(pts));
+    Polygon2 hull{scene::convex_hull(std::move(pts), 1e-9)};
     if (hull.vertices.size() < 3) continue;
     out_.zones.push_back({"junction:" + jid, scene::ZoneKind::kJunction, std::move(hull)});
   }
