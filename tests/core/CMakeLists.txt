@@ -10,6 +10,7 @@ set(CF_CORE_LIBRARY_TESTS
 # --- Scene cues, activation, candidate planner, speed profiles, fallback.
 set(CF_CORE_PLANNER_TESTS
   test_scene_cues.cpp
+  test_scene_cues_topology.cpp
   test_activation.cpp
   test_planner.cpp
   test_fallback.cpp

@@ -97,27 +97,83 @@ void find_approaching_from_behind(const CueInputs& in, const SceneCues& c, Adjac
   }
 }
 
+/// The lanes of the ego's own lane chain under the ego footprint, in order of preference: the ego lane,
+/// the route-path lane its front bumper has reached across the seam, the predecessors (by id) its rear
+/// bumper is still on.
+std::vector<const scene::Lane*> own_lanes_at_ego(const CueInputs& in, const SceneCues& c, const scene::Lane& ego_lane) {
+  std::vector<const scene::Lane*> out{&ego_lane};
+  const scene::Map& map = in.scene.map;
+  if (c.path_lanes.size() >= 2 && c.ego_front_s_m() > c.path_lanes.front().s_end_m)
+    if (const scene::Lane* next = map.find_lane(c.path_lanes[1].lane_id)) out.push_back(next);
+  if (c.ego_lane->s_m - 0.5 * c.footprint.length_m < 0.0) {
+    std::vector<std::string> pred = ego_lane.predecessors;
+    std::sort(pred.begin(), pred.end());
+    for (const auto& id : pred)
+      if (const scene::Lane* p = map.find_lane(id)) out.push_back(p);
+  }
+  return out;
+}
+
+/// From `lane`, the lane of its own chain beside the ego: while the ego's footprint centre projects beyond
+/// its end (before its start), its successor (predecessor) that the centre projects onto, smallest id first.
+const scene::Lane* lane_beside_ego(const CueInputs& in, const SceneCues& c, const scene::Lane* lane) {
+  const Eigen::Vector2d centre = ego_centre(c);
+  std::set<std::string> seen;
+  while (seen.insert(lane->id).second) {
+    const geometry::FrenetFrame& f = in.lane_frames.at(lane->id);
+    const double s = f.project(centre).s_m;
+    const bool beyond = s > f.length_m(), before = s < 0.0;
+    if (!beyond && !before) return lane;
+    std::vector<std::string> next = beyond ? lane->successors : lane->predecessors;
+    std::sort(next.begin(), next.end());
+    const scene::Lane* found = nullptr;
+    for (const auto& id : next) {
+      const scene::Lane* l = in.scene.map.find_lane(id);
+      auto it = in.lane_frames.find(id);
+      if (!l || it == in.lane_frames.end()) continue;
+      const double sn = it->second.project(centre).s_m;
+      if (sn >= 0.0 && sn <= it->second.length_m()) {
+        found = l;
+        break;
+      }
+    }
+    if (!found) return lane;
+    lane = found;
+  }
+  return lane;
+}
+
 }  // namespace
 
+// The neighbour record on that side of the first lane of the ego's own lane chain under the footprint
+// that has one (so a neighbour is found across a lane seam), moved along the neighbour's own chain to the
+// lane beside the ego. The marking is the boundary of the lane whose record was used.
 AdjacentLane adjacent_lane(const CueInputs& in, const SceneCues& c, Side side) {
   AdjacentLane adj;
   const scene::Lane* ego_lane = c.ego_lane ? in.scene.map.find_lane(c.ego_lane->lane_id) : nullptr;
   if (!ego_lane) return adj;
-  const auto& nb = side == Side::kLeft ? ego_lane->left_neighbor : ego_lane->right_neighbor;
-  const scene::Boundary& bd = side == Side::kLeft ? ego_lane->left : ego_lane->right;
+  const scene::Lane* owner = ego_lane;
+  std::optional<scene::Neighbor> nb;
+  for (const scene::Lane* own : own_lanes_at_ego(in, c, *ego_lane)) {
+    const auto& rec = side == Side::kLeft ? own->left_neighbor : own->right_neighbor;
+    if (rec && in.scene.map.find_lane(rec->lane_id) && in.lane_frames.count(rec->lane_id)) {
+      owner = own;
+      nb = rec;
+      break;
+    }
+  }
+  const scene::Boundary& bd = side == Side::kLeft ? owner->left : owner->right;
   adj.marking = bd.marking;
   // The ego lane lies right of its left boundary and left of its right boundary.
   adj.marking_crossable = !scene::crossing_forbidden(bd.marking, side == Side::kRight);
   if (!nb) return adj;
-  const scene::Lane* l = in.scene.map.find_lane(nb->lane_id);
-  auto fit = in.lane_frames.find(nb->lane_id);
-  if (!l || fit == in.lane_frames.end()) return adj;
+  const scene::Lane* l = lane_beside_ego(in, c, in.scene.map.find_lane(nb->lane_id));
+  const geometry::FrenetFrame& nf = in.lane_frames.at(l->id);
   adj.exists = true;
   adj.lane_id = l->id;
   adj.same_direction = nb->same_direction;
   adj.is_driving = l->type == scene::LaneType::kDriving || l->type == scene::LaneType::kBidirectional;
   adj.reachable = adj.same_direction && adj.is_driving && adj.marking_crossable;
-  const geometry::FrenetFrame& nf = fit->second;
   const double ns = nf.project(ego_centre(c)).s_m;
   const Eigen::Vector2d np = nf.point_at(std::clamp(ns, 0.0, nf.length_m()));
   adj.offset_m = c.route_path.project(np).d_m;

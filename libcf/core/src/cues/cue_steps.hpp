@@ -74,6 +74,9 @@ void measure_path_curvature(const CueInputs& in, SceneCues& c);
 void find_turns(const CueInputs& in, SceneCues& c);
 
 // ---- lane_occupants.cpp
+/// Half width of the ego's own lane at route-path arc length s: the path lane covering s (the ego lane or
+/// a successor along the path), measured at the path point; the ego lane's half width off the lane chain.
+double own_lane_half_width(const CueInputs& in, const SceneCues& c, double s);
 void find_leader_and_obstacles(const CueInputs& in, SceneCues& c);
 void find_bypass_bands(const CueInputs& in, SceneCues& c);
 

@@ -119,22 +119,28 @@ void project_ego_on_path(SceneCues& c) {
   c.ego_heading_error_rad = wrap_angle(c.ego_pose.yaw_rad - c.route_path.heading_at(fp.s_m));
 }
 
-// The lane chain ends (no successor) within the lookahead, or the ego lane's successor is shared with a
-// neighbour's successor (a join).
+// The lane chain ends (no successor) within the lookahead, or a lane of the chain shares a successor with
+// its neighbour's successors (a join): the ego lane at any distance (as before), a later lane of the chain
+// when it ends within the lookahead.
 void find_lane_end(const CueInputs& in, SceneCues& c) {
   if (c.path_lanes.empty()) return;
   const scene::Map& map = in.scene.map;
   const scene::Lane* last = map.find_lane(c.path_lanes.back().lane_id);
   const double d_end = c.path_lanes.back().s_end_m - c.ego_s_m;
   if (last && last->successors.empty() && d_end <= in.opt.lookahead_m) c.lane_end_distance_m = d_end;
-  const scene::Lane* el = map.find_lane(c.path_lanes.front().lane_id);
-  for (const auto* nb : {el ? &el->left_neighbor : nullptr, el ? &el->right_neighbor : nullptr}) {
-    if (!nb || !*nb || c.lane_end_distance_m) continue;
-    const scene::Lane* nl = map.find_lane((*nb)->lane_id);
-    if (!nl) continue;
-    for (const auto& s1 : el->successors)
-      for (const auto& s2 : nl->successors)
-        if (s1 == s2 && !c.lane_end_distance_m) c.lane_end_distance_m = c.path_lanes.front().s_end_m - c.ego_s_m;
+  for (std::size_t i = 0; i < c.path_lanes.size() && !c.lane_end_distance_m; ++i) {
+    const PathLane& pl = c.path_lanes[i];
+    if (i > 0 && pl.s_end_m - c.ego_s_m > in.opt.lookahead_m) break;
+    const scene::Lane* el = map.find_lane(pl.lane_id);
+    if (!el) continue;
+    for (const auto* nb : {&el->left_neighbor, &el->right_neighbor}) {
+      if (!*nb || c.lane_end_distance_m) continue;
+      const scene::Lane* nl = map.find_lane((*nb)->lane_id);
+      if (!nl) continue;
+      for (const auto& s1 : el->successors)
+        for (const auto& s2 : nl->successors)
+          if (s1 == s2 && !c.lane_end_distance_m) c.lane_end_distance_m = pl.s_end_m - c.ego_s_m;
+    }
   }
 }
 

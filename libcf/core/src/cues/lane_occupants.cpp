@@ -64,20 +64,29 @@ bool bypass_band_free(const CueInputs& in, const SceneCues& c, const Obstacle& o
 
 }  // namespace
 
-// An agent at t0 whose box overlaps the ego lane band (ego lane half width around the path), with its rear
-// edge ahead of the ego front bumper (0.1 m tolerance) and within the lookahead.
+double own_lane_half_width(const CueInputs& in, const SceneCues& c, double s) {
+  for (const auto& pl : c.path_lanes) {
+    if (s < pl.s_begin_m || s > pl.s_end_m) continue;
+    if (const scene::Lane* l = in.scene.map.find_lane(pl.lane_id))
+      return lane_half_width(*l, c.route_path.point_at(s), ego_lane_half_width(c));
+  }
+  return ego_lane_half_width(c);
+}
+
+// An agent at t0 whose box overlaps the band of the ego's own lane chain (the half width of the path lane
+// at the agent: the ego lane or the successor it continues into), with its rear edge ahead of the ego front
+// bumper (0.1 m tolerance) and within the lookahead.
 void find_leader_and_obstacles(const CueInputs& in, SceneCues& c) {
   const geometry::FrenetFrame& path = c.route_path;
   const double front_s = c.ego_front_s_m();
   const double s_max = c.ego_s_m + in.opt.lookahead_m;
-  const double lane_hw = ego_lane_half_width(c);
   for (const auto& t : in.agents) {
     const scene::Agent& a = *t.agent;
     const AgentSample& s0 = t.samples.front();
     const geometry::FrenetPoint fp = path.project(s0.pose.position);
     if (fp.s_m < front_s - 0.5 * a.length_m || fp.s_m > s_max) continue;
     const AlongAcross ext = box_extents(a, wrap_angle(s0.pose.yaw_rad - path.heading_at(fp.s_m)));
-    const bool in_lane = std::abs(fp.d_m) - ext.half_across < lane_hw;
+    const bool in_lane = std::abs(fp.d_m) - ext.half_across < own_lane_half_width(in, c, fp.s_m);
     if (!in_lane) continue;
     const double s_rear = fp.s_m - ext.half_along;
     if (s_rear < front_s - 0.1) continue;  // overlapping/behind the bumper: not "ahead"

@@ -73,13 +73,15 @@ struct JunctionOption {
   Polyline2 path;
 };
 
-/// The lane beside the ego lane on one side.
+/// The lane beside the ego on one side: the neighbour recorded by the ego lane, or across a lane seam by the
+/// path lane the front bumper has reached or a predecessor the rear is still on, followed along its own
+/// successors / predecessors to the lane beside the ego centre.
 struct AdjacentLane {
   bool exists = false;             ///< a neighbour is recorded and present in the map
   std::string lane_id;
   bool same_direction = true;
   bool is_driving = false;         ///< lane type driving (or bidirectional)
-  scene::MarkingType marking = scene::MarkingType::kNone;  ///< the ego lane's boundary on that side
+  scene::MarkingType marking = scene::MarkingType::kNone;  ///< boundary on that side of the lane whose record was used
   bool marking_crossable = false;  ///< crossing from the ego lane's side is allowed
   bool reachable = false;          ///< exists, same direction, driving, crossable
   double offset_m = 0.0;           ///< signed lateral offset of its centreline from the route path at the ego
@@ -109,7 +111,8 @@ struct Obstacle {
   bool right_bypass_free = false;
 };
 
-/// The nearest vehicle or cyclist ahead in the ego lane.
+/// The nearest vehicle or cyclist ahead in the ego lane (its band: the half width of the route-path lane at
+/// the agent, so a successor of the ego lane counts with its own width).
 struct Leader {
   std::string agent_id;
   double gap_m = 0.0;       ///< ego front bumper to its rear edge, along the path
@@ -169,7 +172,8 @@ struct SceneCues {
   std::string route_path_source;      ///< "lanes", "route_polyline" or "ego_heading"
   std::vector<PathLane> path_lanes;   ///< empty unless route_path_source == "lanes"
   /// Distance from the ego reference point to the end of the ego lane chain when it ends (no successor)
-  /// within the lookahead, or when the ego lane's successor is shared with a neighbour (a join).
+  /// within the lookahead, or to the end of the first lane of the chain whose successor is shared with its
+  /// neighbour's successors (a join): the ego lane at any distance, a later lane when within the lookahead.
   std::optional<double> lane_end_distance_m;
   double ego_s_m = 0.0;       ///< reference point on route_path
   double ego_d_m = 0.0;
