@@ -10,7 +10,7 @@ target_link_libraries(cf_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 set(CF_TEST_DIRS base scene geometry io rules core cli render)
 if(CF_WITH_SYNTH)
-  list(APPEND CF_TEST_DIRS synth)
+  list(APPEND CF_TEST_DIRS synth quality)
 endif()
 if(CF_WITH_EXPORT)
   list(APPEND CF_TEST_DIRS export)

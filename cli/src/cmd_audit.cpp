@@ -1,6 +1,7 @@
 // cfgen audit: re-derive every tuple's label from its recorded measurements and (with --scenes) by re-running
-// the rules in its scene; threshold-sensitivity sweeps (Table 14 layout). Exit codes: 0 ok, 1 input
-// diagnostics, 2 internal error, 3 more disagreements than --max-disagree.
+// the rules in its scene; threshold-sensitivity sweeps (Table 14 layout); with --quality, the label-quality
+// report instead (experts flagged, unsafe fallbacks, holds rejected by traffic.blocked_lane; docs/label-quality.md).
+// Exit codes: 0 ok, 1 input diagnostics, 2 internal error, 3 more disagreements than --max-disagree.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "cf/core/audit.hpp"
+#include "cf/core/label_quality.hpp"
 #include "cf/rules/registry.hpp"
 #include "cf/rules/serialize.hpp"
 #include "commands.hpp"
@@ -27,18 +29,29 @@ struct AuditArgs {
   std::string render_dir;
   std::vector<std::string> sweeps;
   std::size_t max_listed = 50;
+  bool quality = false;
 };
 
-int run_audit(const AuditArgs& a) {
-  rules::Thresholds th;
-  if (!a.thresholds.empty()) {
-    auto t = rules::load_thresholds_file(a.thresholds);
-    if (!t) {
-      for (const auto& d : t.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
-      return 1;
-    }
-    th = *t;
+/// `--quality`: the label-quality report over recorded labels (no thresholds, digest or version needed).
+/// Any refused line means no report (a rate over part of the input would read as the whole input's).
+int run_quality(const AuditArgs& a) {
+  core::TupleFile tf;
+  if (!load_tuple_files(a.inputs, {}, tf)) return 1;
+  if (tf.lines_invalid > 0) {
+    std::cerr << "cfgen audit: " << tf.lines_invalid
+              << " tuple line(s) refused (see the diagnostics above); no quality report\n";
+    return 1;
   }
+  core::LabelQuality q;
+  for (const auto& t : tf.tuples) q.add(t, t.file);
+  std::cout << (a.json ? q.to_json(a.max_listed) + "\n" : q.to_text(a.max_listed));
+  return 0;
+}
+
+int run_audit(const AuditArgs& a) {
+  const std::optional<rules::Thresholds> loaded = load_thresholds_option(a.thresholds);
+  if (!loaded) return 1;
+  const rules::Thresholds& th = *loaded;
   std::vector<core::SweepSpec> sweeps;
   for (const auto& s : a.sweeps) {
     auto sp = core::parse_sweep(s);
@@ -166,8 +179,26 @@ void add_audit_command(CLI::App& app, int& exit_code) {
   sub->add_option("--sweep", args->sweeps,
                   "NAME=LO:HI:STEP or NAME=V1,V2: label flips per value of one decision threshold (repeatable), e.g. "
                   "clearance.min_clearance_m=0.3:0.7:0.1");
-  sub->add_option("--max-listed", args->max_listed, "Disagreeing tuples listed in the text report (0 = all; default 50)");
-  sub->callback([args, &exit_code] { exit_code = run_audit(*args); });
+  sub->add_option("--max-listed", args->max_listed,
+                  "Disagreeing tuples listed in the text report; with --quality, worst scenes listed in the text and "
+                  "JSON (0 = all; default 50)");
+  sub->add_flag("--quality", args->quality,
+                "Label-quality report instead of the audit: expert tuples with a failing rule, non-executable tuples "
+                "whose fallback is unsafe (per rule and per file), stationary holds rejected by traffic.blocked_lane, "
+                "the worst scenes (--max-listed of them); recorded labels only (docs/label-quality.md)");
+  sub->callback([args, sub, &exit_code] {
+    if (args->quality) {
+      for (const char* o : {"--scenes", "--thresholds", "--max-disagree", "--render", "--sweep"}) {
+        if (sub->count(o) == 0) continue;
+        std::cerr << "cfgen audit: --quality reads the recorded labels only; it does not take " << o << "\n";
+        exit_code = 1;
+        return;
+      }
+      exit_code = run_quality(*args);
+      return;
+    }
+    exit_code = run_audit(*args);
+  });
 }
 
 }  // namespace cf::cli

@@ -38,15 +38,9 @@ int run_eval(const EvalArgs& a) {
   opt.labels.stop_speed_threshold_mps = a.v_stop;
   opt.gamma_sweep = a.gamma_sweep;
   opt.lateral_from_route = a.lateral == "route";
-  rules::Thresholds th;
-  if (!a.thresholds.empty()) {
-    auto t = rules::load_thresholds_file(a.thresholds);
-    if (!t) {
-      for (const auto& d : t.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
-      return 1;
-    }
-    th = *t;
-  }
+  const std::optional<rules::Thresholds> loaded = load_thresholds_option(a.thresholds);
+  if (!loaded) return 1;
+  const rules::Thresholds& th = *loaded;
 
   std::string text;
   if (!read_text_file(a.predictions, text)) {

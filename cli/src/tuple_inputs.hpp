@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -12,6 +13,7 @@
 #include "cf/core/audit.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/render/render.hpp"
+#include "cf/rules/serialize.hpp"
 #include "cf/base/atomic_file.hpp"
 #include "inputs.hpp"
 
@@ -24,6 +26,18 @@ inline bool read_text_file(const std::string& path, std::string& out) {
   ss << in.rdbuf();
   out = ss.str();
   return true;
+}
+
+/// The thresholds of a command's --thresholds option: the paper defaults when `path` is empty, else the
+/// file's (its diagnostics printed to stderr and nullopt when it does not load: exit 1).
+inline std::optional<rules::Thresholds> load_thresholds_option(const std::string& path) {
+  if (path.empty()) return rules::Thresholds{};
+  auto t = rules::load_thresholds_file(path);
+  if (!t) {
+    for (const auto& d : t.diagnostics()) std::cerr << format_diagnostic(d) << "\n";
+    return std::nullopt;
+  }
+  return *t;
 }
 
 /// Reads every tuple file (files or directories of *.jsonl), printing each diagnostic to stderr. A tuple id

@@ -26,6 +26,7 @@ set(CF_CORE_GENERATE_SOURCES
 set(CF_CORE_AUDIT_SOURCES
   src/audit.cpp
   src/eval.cpp
+  src/label_quality.cpp
 )
 
 add_library(cf_core ${CF_CORE_LIBRARY_SOURCES} ${CF_CORE_PLANNER_SOURCES} ${CF_CORE_GENERATE_SOURCES}

@@ -5,6 +5,7 @@ set(CF_CLI_TEST_SOURCES
   test_cmd_generate.cpp
   test_cmd_generate_inputs.cpp
   test_cmd_audit.cpp
+  test_cmd_audit_quality.cpp
   test_cmd_eval.cpp
   test_cmd_render.cpp
 )
@@ -16,6 +17,8 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgcodecs)
 target_link_libraries(test_cli PRIVATE cf::core opencv_core opencv_imgcodecs)
 target_include_directories(test_cli SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(test_cli PRIVATE CF_CFGEN_BIN="$<TARGET_FILE:cfgen>")
+# test_cmd_audit_quality runs the reference reading tests/quality/label_quality_reference.py (stdlib only).
+target_compile_definitions(test_cli PRIVATE CF_PYTHON3="/usr/bin/python3")
 add_dependencies(test_cli cfgen)
 if(TARGET cf::export)
   target_compile_definitions(test_cli PRIVATE CF_TEST_HAVE_EXPORT=1)

@@ -19,6 +19,7 @@ set(CF_CORE_PLANNER_TESTS
 set(CF_CORE_AUDIT_TESTS
   test_audit.cpp
   test_eval.cpp
+  test_label_quality.cpp
 )
 
 # --- Generator (Algorithm 1 end to end on examples/scenes, golden file).

@@ -206,6 +206,22 @@ void read_rule_results(LineCtx& c, const json& v, const std::string& p, std::vec
   }
 }
 
+/// The optional parts of a fallback block: its own rule results, the option kept and its failing rules.
+void read_fallback_extras(LineCtx& c, const json& fb, TupleRecord& t) {
+  if (const json* r = member(c, fb, "/fallback", "rules", false)) read_rule_results(c, *r, "/fallback/rules", t.fallback_rules);
+  t.fallback_option = get_string(c, fb, "/fallback", "option", false);
+  if (const json* f = member(c, fb, "/fallback", "failing_rules", false)) {
+    if (!f->is_array()) {
+      c.error("/fallback/failing_rules", "expected an array of rule names, got " + type_of(*f));
+      return;
+    }
+    for (std::size_t k = 0; k < f->size(); ++k) {
+      if ((*f)[k].is_string()) t.fallback_failing_rules.push_back((*f)[k].get<std::string>());
+      else c.error("/fallback/failing_rules/" + std::to_string(k), "expected string, got " + type_of((*f)[k]));
+    }
+  }
+}
+
 bool measured_agree(double a, double b) {
   if (std::isinf(a) || std::isinf(b)) return a == b;
   return std::abs(a - b) <= kMeasuredAbsTolerance + kMeasuredRelTolerance * std::max(std::abs(a), std::abs(b));
@@ -264,6 +280,7 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
   if (auto b = get_bool(c, j, "", "executable")) t.executable = *b;
   if (auto b = get_bool(c, j, "", "fallback_used")) t.fallback_used = *b;
   t.reference_rules_executable = get_bool(c, j, "", "reference_rules_executable", false);
+  t.fallback_safe = get_bool(c, j, "", "fallback_safe", false);
 
   const json& ins = j["instruction"];
   if (!ins.is_object()) {
@@ -292,6 +309,7 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
   const json& fb = j["fallback"];
   if (fb.is_object()) {
     t.fallback_executable = get_bool(c, fb, "/fallback", "executable");
+    read_fallback_extras(c, fb, t);
   } else if (!fb.is_null()) {
     c.error("/fallback", "expected an object or null, got " + type_of(fb));
   }

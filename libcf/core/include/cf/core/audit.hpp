@@ -62,6 +62,10 @@ struct TupleRecord {
   std::optional<std::string> target_lane_id;  ///< candidate.target_lane_id
   std::vector<rules::RuleResult> rules;       ///< candidate rule results, as recorded
   std::optional<bool> fallback_executable;    ///< fallback.executable when a fallback block is present
+  std::vector<rules::RuleResult> fallback_rules;  ///< fallback.rules as recorded (empty when absent)
+  std::optional<std::string> fallback_option;     ///< fallback.option: the conservative option kept, when recorded
+  std::vector<std::string> fallback_failing_rules;  ///< fallback.failing_rules, when recorded
+  std::optional<bool> fallback_safe;          ///< top-level fallback_safe, when recorded
   std::vector<Eigen::Vector2d> route_prior;   ///< ego frame, metres
   std::string thresholds_digest;
   std::string tool_version;
