@@ -15,7 +15,7 @@
 set -euo pipefail
 
 if [[ $# -ne 1 || $1 == -h || $1 == --help ]]; then
-  sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'
   [[ $# -eq 1 && ( $1 == -h || $1 == --help ) ]] && exit 0
   exit 1
 fi

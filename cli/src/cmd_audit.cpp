@@ -168,7 +168,7 @@ void add_audit_command(CLI::App& app, int& exit_code) {
       "audit",
       "Re-derive every tuple's executability label from its recorded rule measurements and, with --scenes, by "
       "re-running the rules in its scene; report disagreements (exit 3 above --max-disagree) and threshold "
-      "sensitivity (--sweep).");
+      "sensitivity (--sweep). With --quality: the label-quality report instead (docs/label-quality.md).");
   sub->add_option("tuples", args->inputs, "Tuple files (.jsonl) or directories")->required();
   sub->add_option("--scenes", args->scenes, "Directory of native scenes (matched by scene id) to re-run the checks in");
   sub->add_option("--thresholds", args->thresholds,

@@ -249,12 +249,22 @@ TEST(CmdAuditQuality, MalformedLineIsRefusedWithoutAReport) {
   EXPECT_EQ(typed.out, "");
   EXPECT_NE(typed.err.find("typed.jsonl:1: /fallback_safe: expected boolean, got string"), std::string::npos)
       << typed.err;
+  t["fallback_safe"] = false;
+  t["fallback"]["failing_rules"] = {"safety.clearance", 3};
+  t["fallback"]["option"] = 2;
+  write_jsonl(dir / "typed.jsonl", {t});
+  const CliRun fb = run_cfgen("audit --quality " + (dir / "typed.jsonl").string());
+  EXPECT_EQ(fb.exit_code, 1);
+  EXPECT_EQ(fb.out, "");
+  EXPECT_NE(fb.err.find("typed.jsonl:1: /fallback/failing_rules/1: expected string, got integer"), std::string::npos)
+      << fb.err;
+  EXPECT_NE(fb.err.find("typed.jsonl:1: /fallback/option: expected string, got integer"), std::string::npos) << fb.err;
 }
 
 TEST(CmdAuditQuality, RefusesOptionsOfTheAudit) {
   Scratch dir("quality");
   const KnownFiles f = write_known(dir);
-  for (const std::string opt : {"--scenes " + dir.dir().string(), std::string("--sweep min_ttc_s=1:2:0.5"),
+  for (const std::string& opt : {"--scenes " + dir.dir().string(), std::string("--sweep min_ttc_s=1:2:0.5"),
                                 std::string("--max-disagree 3")}) {
     const CliRun r = run_cfgen("audit --quality " + opt + " " + f.a.string());
     EXPECT_EQ(r.exit_code, 1) << opt;
