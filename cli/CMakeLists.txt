@@ -11,6 +11,7 @@ set(CF_CLI_SOURCES
   src/cmd_check.cpp
   src/cmd_map.cpp
   src/cmd_convert.cpp
+  src/commonroad_info.cpp
 )
 if(TARGET cf::export)
   list(APPEND CF_CLI_SOURCES src/cmd_export.cpp src/cmd_shards.cpp)

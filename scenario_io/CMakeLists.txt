@@ -20,7 +20,16 @@ set(CF_IO_BENCH2DRIVE_SOURCES
   src/bench2drive_clip.cpp
   src/bench2drive_routes.cpp
 )
-add_library(cf_io ${CF_IO_NATIVE_SOURCES} ${CF_IO_OPENDRIVE_SOURCES} ${CF_IO_BENCH2DRIVE_SOURCES} src/io_version.cpp)
+set(CF_IO_COMMONROAD_SOURCES
+  src/commonroad_parse.cpp
+  src/commonroad_lanelets.cpp
+  src/commonroad_obstacles.cpp
+  src/commonroad_traffic.cpp
+  src/commonroad_map.cpp
+  src/commonroad_convert.cpp
+)
+add_library(cf_io ${CF_IO_NATIVE_SOURCES} ${CF_IO_OPENDRIVE_SOURCES} ${CF_IO_BENCH2DRIVE_SOURCES}
+  ${CF_IO_COMMONROAD_SOURCES} src/io_version.cpp)
 add_library(cf::io ALIAS cf_io)
 target_include_directories(cf_io PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

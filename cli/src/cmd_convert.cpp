@@ -1,4 +1,5 @@
 // `cfgen convert --bench2drive CLIP_DIR... -o DIR`: Bench2Drive clips -> native scenes, one per decision time.
+// `cfgen convert --commonroad FILE... -o DIR`: CommonRoad scenarios -> DIR/<file stem>/<ego>_<step>.json.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -11,6 +12,7 @@
 #include "cf/io/native_scene.hpp"
 #include "bench2drive_inputs.hpp"
 #include "commands.hpp"
+#include "commonroad_inputs.hpp"
 
 namespace cf::cli {
 
@@ -20,9 +22,77 @@ namespace fs = std::filesystem;
 
 struct ConvertArgs {
   Bench2DriveArgs b2d;
+  CommonRoadArgs cr;
   std::string out_dir;
   bool json = false;
 };
+
+int run_commonroad(const ConvertArgs& a) {
+  const CommonRoadArgs& c = a.cr;
+  auto conv = make_commonroad_converter(c);
+  if (!conv) return 1;
+  std::vector<std::string> missing, clashes;
+  const std::vector<std::string> files = expand_commonroad_files(c.files, missing, clashes);
+  for (const auto& m : missing) std::cerr << m << ": error: no such file or directory\n";
+  for (const auto& m : clashes) std::cerr << "cfgen convert: " << m << "\n";
+  if (!missing.empty() || !clashes.empty()) return 1;
+  auto on_diag = [&](const cf::Diagnostic& d) {
+    if (d.severity == cf::Severity::kError || c.verbose) std::cerr << cf::format_diagnostic(d) << "\n";
+  };
+  std::error_code ec;
+  fs::create_directories(a.out_dir, ec);
+  if (ec) {
+    std::cerr << a.out_dir << ": cannot create output directory: " << ec.message() << "\n";
+    return 1;
+  }
+  std::int64_t failures = 0;
+  bool stopped = false;
+  for (const auto& f : files) {
+    const std::string stem = fs::path(f).stem().string();
+    const bool ok = conv->convert_file(
+        f,
+        [&](cf::scene::Scene&& s) {
+          const fs::path out = fs::path(a.out_dir) /
+                               cf::io::commonroad_scene_file_name(stem, s.ego.id, std::stoll(s.meta.at("step")));
+          fs::create_directories(out.parent_path());
+          cf::write_file_atomic(out.string(), cf::io::write_scene_json(s));
+          return true;
+        },
+        on_diag);
+    if (!ok) {
+      ++failures;
+      if (c.strict) {
+        stopped = true;
+        break;
+      }
+    }
+  }
+  const auto& st = conv->stats();
+  const std::int64_t skipped = commonroad_skipped(st);
+  if (a.json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    j["files"] = st.files;
+    j["egos"] = st.egos;
+    j["decision_steps"] = st.decision_steps;
+    j["converted"] = st.converted;
+    j["skipped"] = skipped;
+    j["skipped_by_reason"] = nlohmann::ordered_json::object();
+    for (const auto& [k, v] : st.skipped) j["skipped_by_reason"][k] = v;
+    j["ego_fallbacks"] = st.ego_fallbacks;
+    j["errors"] = st.errors;
+    j["warnings"] = st.warnings;
+    j["stopped"] = stopped;
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "files: " << st.files << "  egos: " << st.egos << "  decision steps: " << st.decision_steps
+              << "  converted: " << st.converted << "  skipped: " << skipped << "\n";
+    for (const auto& [k, v] : st.skipped) std::cout << "  skipped " << k << ": " << v << "\n";
+    std::cout << "errors: " << st.errors << "  warnings: " << st.warnings
+              << (c.verbose || st.warnings == 0 ? "" : " (-v prints them)") << "\n";
+    if (stopped) std::cout << "stopped at the first error (--strict)\n";
+  }
+  return (st.errors > 0 || failures > 0) ? 1 : 0;
+}
 
 int run(const ConvertArgs& a) {
   const Bench2DriveArgs& b = a.b2d;
@@ -96,16 +166,30 @@ void add_convert_command(CLI::App& app, int& exit_code) {
   auto* cmd = app.add_subcommand(
       "convert",
       "Convert driving logs into native scenes (cfgen.scene), one JSON file per decision time, named "
-      "<clip>_<frame>.json. Bench2Drive: see docs/bench2drive.md. Bad frames are reported, skipped and counted; "
-      "exit code 1 when any error was reported.");
+      "<clip>_<frame>.json (Bench2Drive, docs/bench2drive.md) or <file stem>/<ego>_<step>.json (CommonRoad, "
+      "docs/commonroad.md). Bad frames are reported, skipped and counted; exit code 1 when any error was reported.");
   auto a = std::make_shared<ConvertArgs>();
-  cmd->add_option("--bench2drive", a->b2d.clips,
-                  "Bench2Drive clip folders (<Scenario>_<Town>_Route<id>_Weather<id> with anno/), or folders of clips")
-      ->required();
+  auto* b2d = cmd->add_option("--bench2drive", a->b2d.clips,
+                  "Bench2Drive clip folders (<Scenario>_<Town>_Route<id>_Weather<id> with anno/), or folders of clips");
+  auto* cr = cmd->add_option("--commonroad", a->cr.files, "CommonRoad XML files (2018b, 2020a) or folders of them");
+  b2d->excludes(cr);
   add_bench2drive_options(cmd, a->b2d);
+  add_commonroad_options(cmd, a->cr, false);
   cmd->add_option("-o,--output", a->out_dir, "Output folder for the scene files")->required();
   cmd->add_flag("--json", a->json, "Print the summary as JSON");
-  cmd->callback([a, &exit_code] { exit_code = run(*a); });
+  cmd->callback([a, cmd, &exit_code] {
+    if (a->b2d.clips.empty() && a->cr.files.empty()) {
+      std::cerr << "cfgen convert: give --bench2drive CLIP... or --commonroad FILE...\n";
+      exit_code = 1;
+      return;
+    }
+    if (!a->cr.files.empty()) {
+      take_shared_options(cmd, a->b2d, a->cr);
+      exit_code = run_commonroad(*a);
+    } else {
+      exit_code = run(*a);
+    }
+  });
 }
 
 }  // namespace cf::cli

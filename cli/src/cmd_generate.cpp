@@ -22,6 +22,7 @@
 #include "cf/rules/serialize.hpp"
 #include "bench2drive_inputs.hpp"
 #include "commands.hpp"
+#include "commonroad_inputs.hpp"
 #include "inputs.hpp"
 #ifdef CF_HAVE_EXPORT
 #include "cf/export/exporter.hpp"
@@ -36,6 +37,7 @@ namespace {
 struct GenerateArgs {
   std::vector<std::string> inputs;
   Bench2DriveArgs b2d;
+  CommonRoadArgs cr;
 #ifdef CF_HAVE_EXPORT
   ExportCliArgs ex;
 #endif
@@ -170,21 +172,37 @@ int run_generate(const GenerateArgs& a) {
     }
     opt.classes.insert(std::string(cls->id));
   }
-  const bool from_logs = !a.b2d.clips.empty();
+  const bool from_commonroad = !a.cr.files.empty();
+  const bool from_logs = !a.b2d.clips.empty() || from_commonroad;
+  if (!a.b2d.clips.empty() && from_commonroad) {
+    std::cerr << "cfgen generate: give either --bench2drive clips or --commonroad files, not both\n";
+    return 1;
+  }
   if (from_logs && !a.inputs.empty()) {
-    std::cerr << "cfgen generate: give either scene files or --bench2drive clips, not both\n";
+    std::cerr << "cfgen generate: give either scene files or --bench2drive clips / --commonroad files, not both\n";
     return 1;
   }
   ExpandedInputs in;
   std::vector<std::string> clips;
-  if (from_logs) {
+  std::vector<std::string> cr_files;
+  if (from_commonroad) {
+    std::vector<std::string> missing, clashes;
+    cr_files = expand_commonroad_files(a.cr.files, missing, clashes);
+    for (const auto& m : missing) std::cerr << m << ": error: no such file or directory\n";
+    for (const auto& m : clashes) std::cerr << "cfgen generate: " << m << "\n";
+    if (!missing.empty() || !clashes.empty()) return 1;
+    if (cr_files.empty()) {
+      std::cerr << "cfgen generate: no CommonRoad files (*.xml) in the inputs\n";
+      return 1;
+    }
+  } else if (from_logs) {
     std::vector<std::string> missing;
     clips = expand_bench2drive_clips(a.b2d.clips, missing);
     for (const auto& m : missing) std::cerr << m << ": not a Bench2Drive clip folder (no anno/) and contains none\n";
     if (!missing.empty()) return 1;
   } else {
     if (a.inputs.empty()) {
-      std::cerr << "cfgen generate: no inputs: give scene files/directories or --bench2drive CLIP...\n";
+      std::cerr << "cfgen generate: no inputs: give scene files/directories, --bench2drive CLIP... or --commonroad FILE...\n";
       return 1;
     }
     in = expand_inputs(a.inputs, {".json"});
@@ -196,7 +214,11 @@ int run_generate(const GenerateArgs& a) {
     }
   }
   std::unique_ptr<io::Bench2DriveConverter> conv;
-  if (from_logs) {
+  std::unique_ptr<io::CommonRoadConverter> cr_conv;
+  if (from_commonroad) {
+    cr_conv = make_commonroad_converter(a.cr);
+    if (!cr_conv) return 1;
+  } else if (from_logs) {
     conv = make_bench2drive_converter(a.b2d);
     if (!conv) return 1;
   }
@@ -210,7 +232,8 @@ int run_generate(const GenerateArgs& a) {
   int export_line = 0;
   if (!a.ex.format.empty()) {
     std::vector<std::string> fingerprinted = in.files;
-    if (from_logs) {
+    fingerprinted.insert(fingerprinted.end(), cr_files.begin(), cr_files.end());
+    if (from_logs && !from_commonroad) {
       namespace fs = std::filesystem;
       for (const auto& clip : clips) {
         std::vector<std::string> frames = expand_inputs({(fs::path(clip) / "anno").string()}, {".json", ".json.gz"}).files;
@@ -280,7 +303,30 @@ int run_generate(const GenerateArgs& a) {
   std::thread converter;
   std::exception_ptr converter_error;
   bool converter_stopped = false;
-  if (from_logs) {
+  auto print_log_diagnostic = [&](const Diagnostic& d, bool verbose) {
+    if (d.severity == Severity::kWarning && !verbose) return;
+    std::lock_guard<std::mutex> lk(stderr_mu);
+    progress.finish();
+    std::cerr << format_diagnostic(d) << "\n";
+  };
+  if (from_commonroad) {
+    converter = std::thread([&] {
+      try {
+        for (const auto& f : cr_files) {
+          const bool ok = cr_conv->convert_file(
+              f, [&](scene::Scene&& sc) { return queue.push(std::move(sc)); },
+              [&](const Diagnostic& d) { print_log_diagnostic(d, a.cr.verbose); });
+          if (!ok && a.cr.strict) {
+            converter_stopped = true;
+            break;
+          }
+        }
+      } catch (...) {
+        converter_error = std::current_exception();
+      }
+      queue.close();
+    });
+  } else if (from_logs) {
     converter = std::thread([&] {
       try {
         for (const auto& clip : clips) {
@@ -370,7 +416,22 @@ int run_generate(const GenerateArgs& a) {
   progress.finish();
 
   std::int64_t error_inputs = summary.scenes_skipped;  // native: every skipped scene file is invalid
-  if (from_logs) {
+  if (from_commonroad) {
+    const auto& st = cr_conv->stats();
+    for (const auto& [reason, n] : st.skipped) {
+      summary.scenes_skipped += n;
+      summary.skipped_by_reason["commonroad " + reason] += n;
+    }
+    if (st.errors > 0) input_errors = true;
+    error_inputs = st.errors;
+    if (!a.quiet) {
+      std::lock_guard<std::mutex> lk(stderr_mu);
+      std::cerr << "commonroad: " << st.files << " file(s), " << st.egos << " ego(s), " << st.decision_steps
+                << " decision steps, " << st.converted << " converted, " << st.errors << " error(s), " << st.warnings
+                << " warning(s)" << (a.cr.verbose || !st.warnings ? "" : " (-v prints them)") << "\n";
+      if (converter_stopped) std::cerr << "  stopped at the first error (--strict)\n";
+    }
+  } else if (from_logs) {
     const auto& st = conv->stats();
     for (const auto& [reason, n] : st.skipped) {
       summary.scenes_skipped += n;
@@ -391,7 +452,8 @@ int run_generate(const GenerateArgs& a) {
 
   if ((input_errors && !a.skip_invalid) || converter_stopped) {
     out.abort();
-    std::cerr << "cfgen generate: " << error_inputs << (from_logs ? " error(s) in the clips" : " invalid scene file(s)")
+    std::cerr << "cfgen generate: " << error_inputs
+              << (from_commonroad ? " error(s) in the CommonRoad files" : from_logs ? " error(s) in the clips" : " invalid scene file(s)")
               << "; nothing written"
               << (converter_stopped ? " (--strict)" : " (use --skip-invalid to skip and count them)") << "\n";
     return 1;
@@ -437,13 +499,21 @@ void add_generate_command(CLI::App& app, int& exit_code) {
                   "Generate from Bench2Drive clip folders (or folders of clips) instead of scene files; converted on "
                   "the fly, one scene per decision time (see `cfgen convert`)");
   add_bench2drive_options(sub, args->b2d);
+  // CommonRoad scenarios (docs/commonroad.md); --every, --map-radius, --allow-partial, --strict, -v are shared.
+  sub->add_option("--commonroad", args->cr.files,
+                  "Generate from CommonRoad XML files (or folders of them) instead of scene files; converted on the fly, "
+                  "one scene per ego and decision step (see `cfgen convert`)");
+  add_commonroad_options(sub, args->cr, false);
 #ifdef CF_HAVE_EXPORT
   // Learner shards directly (docs/export.md).
   add_export_options(sub, args->ex,
                      "Write learner shards instead of one JSONL: internvl | webdataset | llava | jsonl (-o is then a "
                      "directory; see `cfgen export`)");
 #endif
-  sub->callback([args, &exit_code] { exit_code = run_generate(*args); });
+  sub->callback([args, sub, &exit_code] {
+    take_shared_options(sub, args->b2d, args->cr);
+    exit_code = run_generate(*args);
+  });
 }
 
 }  // namespace cf::cli

@@ -8,6 +8,7 @@
 
 #include "cf/io/native_scene.hpp"
 #include "commands.hpp"
+#include "commonroad_inputs.hpp"
 
 namespace cf::cli {
 
@@ -147,12 +148,17 @@ void print_json(const sc::Scene& s, const Summary& m) {
 }  // namespace
 
 void add_info_command(CLI::App& app, int& exit_code) {
-  auto* cmd = app.add_subcommand("info", "Summarise what a native scene file holds (ego, route, map, agents, sensors)");
+  auto* cmd = app.add_subcommand("info", "Summarise what a native scene file holds (ego, route, map, agents, sensors), "
+                                         "or a CommonRoad XML file (lanelets, obstacles, lights, time span)");
   auto path = std::make_shared<std::string>();
   auto json = std::make_shared<bool>(false);
-  cmd->add_option("scene", *path, "A cfgen.scene JSON file")->required();
+  cmd->add_option("scene", *path, "A cfgen.scene JSON file or a CommonRoad XML file")->required();
   cmd->add_flag("--json", *json, "Print the summary as JSON");
   cmd->callback([path, json, &exit_code] {
+    if (cf::io::looks_like_commonroad_file(*path)) {
+      exit_code = print_commonroad_info(*path, *json);
+      return;
+    }
     const auto scene = cf::io::read_scene_file(*path);
     if (!scene) {
       for (const auto& d : scene.diagnostics()) std::cerr << cf::format_diagnostic(d) << "\n";
