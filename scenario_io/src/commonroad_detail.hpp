@@ -82,8 +82,14 @@ CrIntersection parse_intersection(CrContext& c, const pugi::xml_node& n);
 /// resampled by arc-length fraction to the larger count; consecutive duplicates dropped.
 Polyline2 lanelet_centerline(const CrLanelet& l);
 /// Lanelet surface ring (left bound + reversed right bound), duplicates dropped, counter-clockwise; empty
-/// when it has fewer than 3 distinct points, zero area or crosses itself.
-std::vector<Eigen::Vector2d> lanelet_ring(const CrLanelet& l);
+/// when it has fewer than 3 distinct points, zero area or crosses itself. The left / right bound is first
+/// moved outwards by `widen_left_m` / `widen_right_m` and both bounds are lengthened at the start / end by
+/// `extend_back_m` / `extend_ahead_m` along their end tangents (to close the centimetre gaps between
+/// digitised neighbours and the notches at widened joints, see docs/commonroad.md).
+std::vector<Eigen::Vector2d> lanelet_ring(const CrLanelet& l, double widen_left_m = 0.0, double widen_right_m = 0.0,
+                                          double extend_back_m = 0.0, double extend_ahead_m = 0.0);
+/// How far a lanelet's surface is widened towards an adjacent lanelet for the drivable area (m).
+inline constexpr double kNeighbourGapCloseM = 0.05;
 /// Consecutive duplicates dropped.
 Polyline2 dedupe(const Polyline2& p);
 /// Speed limit (m/s) of a traffic sign for the scenario's country, if it has one.

@@ -197,9 +197,35 @@ Polyline2 lanelet_centerline(const CrLanelet& l) {
   return dedupe(c);
 }
 
-std::vector<Eigen::Vector2d> lanelet_ring(const CrLanelet& l) {
-  std::vector<Eigen::Vector2d> ring = dedupe(l.left.points);
-  const Polyline2 right = dedupe(l.right.points);
+namespace {
+
+/// The polyline moved by `d_m` along its left normal (negative: to the right); tangents of the neighbouring
+/// points (one-sided at the ends). Precondition: no repeated consecutive points.
+Polyline2 offset_left(const Polyline2& p, double d_m) {
+  if (d_m == 0.0 || p.size() < 2) return p;
+  Polyline2 out(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d t = (p[std::min(i + 1, p.size() - 1)] - p[i > 0 ? i - 1 : 0]).normalized();
+    out[i] = p[i] + d_m * Eigen::Vector2d(-t.y(), t.x());
+  }
+  return out;
+}
+
+/// The polyline with its first / last point moved outwards along the end tangent.
+Polyline2 extend_ends(Polyline2 p, double back_m, double ahead_m) {
+  if (p.size() < 2) return p;
+  p.front() -= back_m * (p[1] - p[0]).normalized();
+  p.back() += ahead_m * (p[p.size() - 1] - p[p.size() - 2]).normalized();
+  return p;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> lanelet_ring(const CrLanelet& l, double widen_left_m, double widen_right_m,
+                                          double extend_back_m, double extend_ahead_m) {
+  std::vector<Eigen::Vector2d> ring =
+      extend_ends(offset_left(dedupe(l.left.points), widen_left_m), extend_back_m, extend_ahead_m);
+  const Polyline2 right = extend_ends(offset_left(dedupe(l.right.points), -widen_right_m), extend_back_m, extend_ahead_m);
   for (auto it = right.rbegin(); it != right.rend(); ++it)
     if (ring.empty() || *it != ring.back()) ring.push_back(*it);
   while (ring.size() > 1 && ring.back() == ring.front()) ring.pop_back();

@@ -172,8 +172,8 @@ scene::Map commonroad_map(const CommonRoadScenario& sc, std::vector<Diagnostic>*
     return out;
   };
   for (const auto& l : sc.lanelets) {
-    const std::vector<Eigen::Vector2d> ring = detail::lanelet_ring(l);
     if (is_crosswalk(l, crossings)) {
+      const std::vector<Eigen::Vector2d> ring = detail::lanelet_ring(l);
       if (ring.empty()) note(notes, sc, l.source, "crosswalk lanelet " + lane_id(l.id) + ": degenerate or self-intersecting surface (not converted)");
       else m.crosswalks.push_back(scene::Crosswalk{"crosswalk:" + lane_id(l.id), Polygon2{ring}});
       continue;
@@ -203,6 +203,18 @@ scene::Map commonroad_map(const CommonRoadScenario& sc, std::vector<Diagnostic>*
     }
     const bool drivable = lane.type != scene::LaneType::kSidewalk && lane.type != scene::LaneType::kBiking;
     if (drivable) {
+      // Widened towards drivable neighbours only, so that the union has no cracks between them.
+      auto widen = [&](const std::optional<CrAdjacent>& adj) {
+        const CrLanelet* n = adj ? sc.find_lanelet(adj->ref) : nullptr;
+        if (!n || is_crosswalk(*n, crossings) || lane_type(*n) == scene::LaneType::kSidewalk ||
+            lane_type(*n) == scene::LaneType::kBiking)
+          return 0.0;
+        return detail::kNeighbourGapCloseM;
+      };
+      const double back = l.predecessors.empty() ? 0.0 : detail::kNeighbourGapCloseM;
+      const double ahead = l.successors.empty() ? 0.0 : detail::kNeighbourGapCloseM;
+      const std::vector<Eigen::Vector2d> ring =
+          detail::lanelet_ring(l, widen(l.adjacent_left), widen(l.adjacent_right), back, ahead);
       if (ring.empty())
         note(notes, sc, l.source, "lanelet " + lane.id + ": degenerate or self-intersecting surface (left out of the drivable area)");
       else
