@@ -9,6 +9,7 @@ set(CF_IO_TEST_SOURCES
   test_opendrive_cache.cpp
   test_bench2drive_frame.cpp
   test_bench2drive.cpp
+  test_commonroad.cpp
 )
 add_executable(test_io ${CF_IO_TEST_SOURCES})
 target_link_libraries(test_io PRIVATE cf::io cf::scene cf_test_support nlohmann_json::nlohmann_json)
