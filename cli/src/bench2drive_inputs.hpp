@@ -34,9 +34,9 @@ inline void add_bench2drive_options(CLI::App* cmd, Bench2DriveArgs& a) {
   cmd->add_option("--map-cache", a.map_cache,
                   "Directory of converted-map cache files keyed by the map's SHA-256 (see `cfgen map info --cache`)");
   cmd->add_option("--routes", a.routes, "Leaderboard routes XML; the clip's route id selects the route");
-  cmd->add_option("--every", a.every, "A decision time every N frames (10 Hz frames; 5 = 2 Hz)")
+  cmd->add_option("--every", a.every, "A decision time every N frames (Bench2Drive: 10 Hz frames, 5 = 2 Hz; CommonRoad: time steps)")
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--map-radius", a.map_radius_m, "Map crop radius around the ego (m)")->check(CLI::PositiveNumber);
+  cmd->add_option("--map-radius", a.map_radius_m, "Map crop radius around the ego (m; default Bench2Drive 60, CommonRoad 150)")->check(CLI::PositiveNumber);
   cmd->add_flag("--allow-partial", a.allow_partial,
                 "Also convert frames without the full 1.5 s history / 4.0 s future (clip start and end)");
   cmd->add_flag("--strict", a.strict, "Stop at the first bad frame");
