@@ -478,6 +478,31 @@ TEST(CommonRoadConvert, PlanningProblemWithoutTrackInPartialMode) {
   ASSERT_NE(s.find_agent("100"), nullptr);
 }
 
+// 0.04 s steps (highD rate): 1.5 s is 37.5 steps, so the first decision step is 38 and the history sample at
+// -1.5 s is interpolated between steps 0 and 1; users and a yield sign.
+TEST(CommonRoadConvert, FortyMillisecondStepsUsersAndYield) {
+  const ConvRun r = convert("misc_0p04.xml");
+  ASSERT_TRUE(r.ok);
+  ASSERT_EQ(r.scenes.size(), 13u);  // steps 38..50 (150 - 100 = 50: 4.0 s of future)
+  const Scene& s = r.scenes.front();
+  EXPECT_EQ(s.id, "misc_0p04_40_00038");
+  EXPECT_EQ(s.t0_us, 1'520'000);
+  ASSERT_EQ(s.ego.history.size(), 4u);
+  const double x[] = {0.2, 5.2, 10.2, 15.2};  // 10 m/s from x = 0
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(s.ego.history[k].pose.position.x(), x[k], 1e-12) << k;
+  ASSERT_TRUE(s.ego.expert_future);
+  EXPECT_EQ(s.ego.expert_future->size(), 100u);
+  EXPECT_EQ(s.ego.expert_future->t_us.front(), 40'000);
+  const auto& l1 = lane(s.map, "1");
+  EXPECT_TRUE(l1.bidirectional);
+  EXPECT_EQ(l1.type, cf::scene::LaneType::kBidirectional);
+  EXPECT_EQ(lane(s.map, "2").type, cf::scene::LaneType::kBiking);  // userOneWay bicycle only
+  EXPECT_EQ(s.map.drivable.size(), 2u);                            // lanelets 1 and 3
+  ASSERT_EQ(s.map.stop_lines.size(), 1u);
+  EXPECT_EQ(s.map.stop_lines[0].control, cf::scene::StopControl::kYield);
+  EXPECT_EQ(s.map.stop_lines[0].line, (Polyline2{{130, 0}, {130, -3.5}}));
+}
+
 TEST(CommonRoadConvert, UnknownEgoIdIsAnError) {
   CommonRoadOptions opt;
   opt.ego = CommonRoadOptions::EgoMode::kIds;

@@ -8,6 +8,8 @@
                      planning problem whose initial state is obstacle 100.
   highway_2018b.xml  2018b: <obstacle> with <role>, <speedLimit>, a root tags attribute, a shape with an
                      offset centre, an obstacle without initialState, no planning problem.
+  misc_0p04.xml      2020a at 0.04 s steps: userBidirectional, userOneWay (bicycle), a yield sign on a stop
+                     line, history interpolated between steps.
   unknown_elements.xml  2020a with unknown elements (two of one kind, one of another) and an occupancySet.
   bad_*.xml          malformed files, one problem each (tests assert file:line and element path).
 Run: python3 make_scenarios.py (from this folder).
@@ -142,6 +144,22 @@ def highway_2018b():
              tag="obstacle", role="dynamic")
     return s + "</commonRoad>\n"
 
+def misc_0p04():
+    """2020a at 0.04 s (highD rate): a bidirectional lanelet, a bicycle-only lanelet, a yield sign on a stop
+    line; obstacle 40 at 10 m/s for 6 s (steps 0..150)."""
+    s = ('<?xml version="1.0" ?>\n<commonRoad benchmarkID="DEU_Misc-1_1_T-1" commonRoadVersion="2020a" '
+         'timeStepSize="0.04">\n')
+    s += lanelet(1, line(0, 100, 0), line(0, 100, -3.5), "dashed", "solid",
+                 '    <successor ref="3"/>\n    <userBidirectional>vehicle</userBidirectional>\n')
+    s += lanelet(2, line(0, 100, -3.5), line(0, 100, -5.0), "solid", None, '    <userOneWay>bicycle</userOneWay>\n')
+    s += lanelet(3, line(100, 130, 0), line(100, 130, -3.5), "dashed", "solid",
+                 '    <predecessor ref="1"/>\n    <stopLine>\n      <lineMarking>solid</lineMarking>\n'
+                 '      <trafficSignRef ref="60"/>\n    </stopLine>\n')
+    s += ('  <trafficSign id="60">\n    <trafficSignElement>\n      <trafficSignID>205</trafficSignID>\n'
+          "    </trafficSignElement>\n  </trafficSign>\n")
+    s += dyn(40, "car", rect(4.0, 1.8), [(k, 0.4 * k, -1.75, 0.0, 10.0) for k in range(0, 151)])
+    return s + "</commonRoad>\n"
+
 def minimal(body, version="2020a", extra_root=""):
     return ('<?xml version="1.0" ?>\n<commonRoad benchmarkID="ZAM_Bad-1_1_T-1" commonRoadVersion="' + version +
             '" timeStepSize="0.1"' + extra_root + '>\n' + body + "</commonRoad>\n")
@@ -160,6 +178,7 @@ FILES = {
     "urban_2020a.xml": urban(),
     "highway_2018b.xml": highway_2018b(),
     "unknown_elements.xml": unknown_elements(),
+    "misc_0p04.xml": misc_0p04(),
     # line 7: <x>abc</x> in the second point of lanelet 1's leftBound
     "bad_number.xml": minimal(good_lanelet(1).replace("<x>25</x>", "<x>abc</x>", 1)),
     "bad_ref.xml": minimal(good_lanelet(1, '    <successor ref="99"/>\n')),
