@@ -12,6 +12,7 @@ option(CF_BUILD_TESTS "Build the test suite" ON)
 option(CF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CF_WITH_SYNTH "Build SUMO scene synthesis (cf_synth, `cfgen synth`; needs sumo + sumo-tools)" ON)
 option(CF_WITH_EXPORT "Build training-shard exporters (cf_export, `cfgen export`/`shards`)" ON)
+option(CF_WITH_PYTHON "Build the Python package `cfgen` (pybind11; python/, docs/python.md)" ON)
 
 # Order matters: Eigen first, or fcl's exported target lacks Eigen3::Eigen.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -47,6 +48,9 @@ if(CF_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   add_subdirectory(tests)
+endif()
+if(CF_WITH_PYTHON)
+  add_subdirectory(python)  # after the libraries and the CLI: its tests compare with `cfgen`
 endif()
 if(CF_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

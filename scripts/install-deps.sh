@@ -15,6 +15,10 @@ PKGS=(
 # export). CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 in the environment leave them out (then configure with
 # -DCF_WITH_SYNTH=OFF / -DCF_WITH_EXPORT=OFF).
 [ "${CF_WITH_SYNTH:-1}" = 1 ] && PKGS+=(sumo sumo-tools)
+# The Python package (python/, docs/python.md): pybind11, numpy, PyTorch (cfgen.torch), Pillow (decoded frames)
+# and pytest for its tests, all for the system /usr/bin/python3. CF_WITH_PYTHON=0 leaves them out
+# (-DCF_WITH_PYTHON=OFF).
+[ "${CF_WITH_PYTHON:-1}" = 1 ] && PKGS+=(python3-dev pybind11-dev python3-numpy python3-torch python3-pytest python3-pil)
 [ "${CF_WITH_EXPORT:-1}" = 1 ] && PKGS+=(slurmctld slurmd slurm-client munge)
 missing=()
 for p in "${PKGS[@]}"; do
