@@ -68,7 +68,7 @@ install(DIRECTORY "${CF_PYTHON_DIR}/cfgen" DESTINATION "${CF_PYTHON_INSTALL_DIR}
 if(CF_BUILD_TESTS)
   # One ctest per test file (`ctest -R python` runs them all); run_pytest.py maps pytest's exit 5
   # ("no tests collected") to a failure so that a test file that silently collects nothing cannot pass.
-  set(CF_PYTHON_TESTS test_library test_scene test_check test_generate test_reward test_dataset)
+  set(CF_PYTHON_TESTS test_library test_scene test_check test_generate test_reward test_dataset test_example)
   foreach(t ${CF_PYTHON_TESTS})
     add_test(NAME python_${t}
       COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/tests/run_pytest.py"

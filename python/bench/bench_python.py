@@ -42,15 +42,17 @@ def bench_check(scene, reps):
     scene.check(paths, speeds)  # builds the scene geometry once
     out = {}
     for jobs in (1, 2):
-        walls, cores = [], []
+        walls, cores, cpus = [], [], []
         for _ in range(reps):
-            t0 = time.perf_counter()
+            c0, t0 = time.process_time(), time.perf_counter()
             r = scene.check(paths, speeds, jobs=jobs)
             walls.append(time.perf_counter() - t0)
+            cpus.append(time.process_time() - c0)
             cores.append(r.check_seconds)
-        w, c = statistics.median(walls), statistics.median(cores)
+        w, c, cpu = statistics.median(walls), statistics.median(cores), statistics.median(cpus)
         over = statistics.median([(a - b) / b for a, b in zip(walls, cores)])
         out[f"jobs{jobs}"] = {"batch_ms": w * 1e3, "candidates_per_s": len(paths) / w, "cpp_ms": c * 1e3,
+                              "cpu_ms": cpu * 1e3, "candidates_per_cpu_s": len(paths) / cpu,
                               "python_overhead_pct": 100 * over, "executable": int(r.executable.sum())}
     return out
 
@@ -60,13 +62,14 @@ def bench_reward(scene, reps):
     texts = ["change to the left lane"] * len(paths)
     scores = np.full(len(paths), 0.8)
     cfgen.reward(scene, texts, paths, speeds, scores)
-    walls = []
+    walls, cpus = [], []
     for _ in range(reps):
-        t0 = time.perf_counter()
+        c0, t0 = time.process_time(), time.perf_counter()
         cfgen.reward(scene, texts, paths, speeds, scores, group_size=8)
         walls.append(time.perf_counter() - t0)
-    w = statistics.median(walls)
-    return {"batch_ms": w * 1e3, "samples_per_s": len(paths) / w}
+        cpus.append(time.process_time() - c0)
+    w, cpu = statistics.median(walls), statistics.median(cpus)
+    return {"batch_ms": w * 1e3, "samples_per_s": len(paths) / w, "samples_per_cpu_s": len(paths) / cpu}
 
 
 def make_shards(cli, tmp, n_target):
@@ -102,17 +105,19 @@ def bench_dataset(cli, n_target, reps):
     with tempfile.TemporaryDirectory() as tmp:
         dirs, n = make_shards(cli, tmp, n_target)
         for fmt, d in dirs.items():
-            rates = []
+            rates, cpu_rates = [], []
             for _ in range(reps):
                 ds = ShardDataset(d)
-                t0 = time.perf_counter()
+                c0, t0 = time.process_time(), time.perf_counter()
                 count = sum(1 for _ in ds)
                 rates.append(count / (time.perf_counter() - t0))
+                cpu_rates.append(count / (time.process_time() - c0))
             t0 = time.perf_counter()
             seen = sum(len(b["id"]) for b in DataLoader(ShardDataset(d), batch_size=64, num_workers=2,
                                                          collate_fn=collate))
             loader = seen / (time.perf_counter() - t0)
             out[fmt] = {"samples": count, "samples_per_s_one_worker": statistics.median(rates),
+                        "samples_per_cpu_s_one_worker": statistics.median(cpu_rates),
                         "dataloader_2_workers_batch64_samples_per_s": loader}
     return out
 
@@ -136,14 +141,16 @@ def main():
         print(json.dumps(res, indent=1))
         return
     for k, v in res["check_1024"].items():
-        print(f"scene.check 1024, {k}: {v['batch_ms']:.1f} ms/batch, {v['candidates_per_s']:.0f} candidates/s, "
-              f"C++ {v['cpp_ms']:.1f} ms, Python overhead {v['python_overhead_pct']:.2f} %, "
-              f"{v['executable']} executable")
+        print(f"scene.check 1024, {k}: {v['batch_ms']:.1f} ms/batch wall ({v['candidates_per_s']:.0f} candidates/s), "
+              f"{v['cpu_ms']:.1f} ms CPU ({v['candidates_per_cpu_s']:.0f} candidates per CPU-s), C++ "
+              f"{v['cpp_ms']:.1f} ms, Python overhead {v['python_overhead_pct']:.2f} %, {v['executable']} executable")
     r = res["reward_1024"]
-    print(f"cfgen.reward 1024: {r['batch_ms']:.1f} ms/batch, {r['samples_per_s']:.0f} samples/s")
+    print(f"cfgen.reward 1024: {r['batch_ms']:.1f} ms/batch wall, {r['samples_per_s']:.0f} samples/s, "
+          f"{r['samples_per_cpu_s']:.0f} per CPU-s")
     for fmt, v in res["shard_dataset"].items():
-        print(f"ShardDataset {fmt}: {v['samples']} samples, {v['samples_per_s_one_worker']:.0f} samples/s in one "
-              f"worker; DataLoader(num_workers=2, batch 64) {v['dataloader_2_workers_batch64_samples_per_s']:.0f}/s")
+        print(f"ShardDataset {fmt}: {v['samples']} samples, one worker {v['samples_per_s_one_worker']:.0f} samples/s "
+              f"wall, {v['samples_per_cpu_s_one_worker']:.0f} per CPU-s; DataLoader(num_workers=2, batch 64) "
+              f"{v['dataloader_2_workers_batch64_samples_per_s']:.0f}/s wall")
 
 
 if __name__ == "__main__":
