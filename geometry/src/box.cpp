@@ -72,6 +72,7 @@ double corners_to_box2(const detail::BoxFrame& p, const detail::BoxFrame& q) {
 
 namespace detail {
 bool overlaps(const BoxFrame& a, const BoxFrame& b) { return min_axis_overlap(a, b) >= 0.0; }
+bool overlaps_within(const BoxFrame& a, const BoxFrame& b, double tol_m) { return min_axis_overlap(a, b) >= -tol_m; }
 double distance(const BoxFrame& a, const BoxFrame& b) {
   if (overlaps(a, b)) return 0.0;
   // Disjoint convex polygons: the closest pair always involves a vertex of one of them.

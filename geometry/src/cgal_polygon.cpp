@@ -121,6 +121,13 @@ std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles
     PolygonWithHoles2 q = from_cgal(pw);
     q.outer = oriented(q.outer, true);
     for (auto& h : q.holes) h = oriented(h, false);
+    // Sliver holes (mean width 2 area / perimeter below the weld tolerance) are rounding artefacts of nearly
+    // coincident edges the weld did not pair up: dropped, so they never depend on the frame.
+    std::erase_if(q.holes, [](const Polygon2& h) {
+      double perim = 0.0;
+      for (std::size_t i = 0; i < h.vertices.size(); ++i) perim += (h.vertices[(i + 1) % h.vertices.size()] - h.vertices[i]).norm();
+      return !(2.0 * std::abs(signed_area(h)) >= tolerance::kWeld_m * perim);
+    });
     std::sort(q.holes.begin(), q.holes.end(), ring_less);
     r.push_back(std::move(q));
   }

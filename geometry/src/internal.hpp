@@ -91,6 +91,8 @@ struct BoxFrame {
 
 /// overlaps(a, b) / distance(a, b) of box.hpp on precomputed frames (identical results).
 bool overlaps(const BoxFrame& a, const BoxFrame& b);
+/// Overlap or a separation of at most tol_m along every separating axis (touching up to rounding).
+bool overlaps_within(const BoxFrame& a, const BoxFrame& b, double tol_m);
 double distance(const BoxFrame& a, const BoxFrame& b);
 /// segment_box_distance on a precomputed frame (identical result).
 double segment_box_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const BoxFrame& box);

@@ -182,6 +182,48 @@ void polish(const IntervalPair& p, double w, double& best, double& best_f) {
   }
 }
 
+/// Both boxes translate without turning over the interval (equal extents at both ends): the distance is
+/// convex in f and its minimum is, exactly, the distance from a0 to the hull swept by e relative to a (a box
+/// translating along a segment sweeps the convex hull of its two end positions). 0 when they meet.
+bool is_translation(const IntervalPair& p) {
+  return p.e0.yaw_rad == p.e1.yaw_rad && p.a0.yaw_rad == p.a1.yaw_rad && p.e0.half_length_m == p.e1.half_length_m &&
+         p.e0.half_width_m == p.e1.half_width_m && p.a0.half_length_m == p.a1.half_length_m &&
+         p.a0.half_width_m == p.a1.half_width_m;
+}
+double translation_min(const IntervalPair& p) {
+  OrientedBox rel = p.e1;
+  rel.center = p.e1.center - (p.a1.center - p.a0.center);
+  const detail::SweptHull h = detail::swept_hull(p.e0, rel);  // sagitta 0: no turn
+  detail::SweptHull a;
+  const auto ca = p.a0.corners();
+  for (int i = 0; i < 4; ++i) a.v[i] = ca[i];
+  a.n = 4;
+  if (detail::may_intersect(h, a)) return 0.0;  // SAT over both edge sets: exact for convex polygons
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < h.n; ++i)
+    for (int j = 0; j < 4; ++j) {
+      d = std::min(d, point_segment_distance(h.v[i], ca[j], ca[(j + 1) % 4]));
+      d = std::min(d, point_segment_distance(ca[j], h.v[i], h.v[(i + 1) % h.n]));
+    }
+  return d;
+}
+
+/// Golden-section argmin of p.at over [0, 1] (a convex function: the translation case), for the time of a
+/// minimum whose value translation_min gave exactly.
+double translation_argmin(const IntervalPair& p) {
+  constexpr double kG = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0, x1 = hi - kG, x2 = lo + kG, y1 = p.at(x1), y2 = p.at(x2);
+  for (int it = 0; it < 50 && hi - lo > 1e-9; ++it) {
+    if (y1 <= y2) {
+      hi = x2, x2 = x1, y2 = y1, x1 = hi - kG * (hi - lo), y1 = p.at(x1);
+    } else {
+      lo = x1, x1 = x2, y1 = y2, x2 = lo + kG * (hi - lo), y2 = p.at(x2);
+    }
+  }
+  const double d0 = p.at(0.0), d1 = p.at(1.0), dm = std::min(y1, y2);
+  return d0 <= dm && d0 <= d1 ? 0.0 : d1 < dm ? 1.0 : (y1 <= y2 ? x1 : x2);
+}
+
 }  // namespace
 
 /// The ego side of a query on the first `ne` dense states: bounding radius, AABB and box frames.
@@ -247,6 +289,16 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
     for (std::size_t k = 0; k + 1 < n; ++k) {
       const IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
       if (p.disk_bound() >= best - tolerance::kContinuousMin_m) continue;
+      if (is_translation(p)) {
+        const double m = translation_min(p);
+        if (m < best) {
+          best = m;
+          best_track = static_cast<int>(i);
+          best_k = k;
+          best_f = -1.0;  // exact value; its time is found below
+        }
+        continue;
+      }
       const double d0 = detail::distance(ego.ef[k], f.frames[i][k]);
       const double d1 = detail::distance(ego.ef[k + 1], f.frames[i][k + 1]);
       double fk = 0.0;
@@ -262,9 +314,13 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
   if (best_track < 0) return;
   const std::size_t i = static_cast<std::size_t>(best_track);
   const IntervalPair p(es[best_k].box, es[best_k + 1].box, f.tracks[i].boxes[best_k], f.tracks[i].boxes[best_k + 1]);
-  // The node that found the minimum is at most kContinuousMin_m / L wide on each side... polish around it.
-  const double w = p.lipschitz > 0.0 ? std::min(0.5, 4.0 * tolerance::kContinuousMin_m / p.lipschitz) : 0.5;
-  polish(p, w, best, best_f);
+  if (best_f < 0.0) {
+    best_f = translation_argmin(p);
+  } else {
+    // Polish around the branch-and-bound node that found the minimum (a few node widths).
+    const double w = p.lipschitz > 0.0 ? std::min(0.5, 4.0 * tolerance::kContinuousMin_m / p.lipschitz) : 0.5;
+    polish(p, w, best, best_f);
+  }
   res.min_distance_m = best;
   res.track = best_track;
   res.t_us = es[best_k].t_us + static_cast<std::int64_t>(std::llround(best_f * static_cast<double>(es[best_k + 1].t_us - es[best_k].t_us)));
@@ -360,6 +416,10 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
         if (k >= boxes.size()) continue;
         const IntervalPair p(es[k - 1].box, es[k].box, boxes[k - 1], boxes[k]);
         if (p.disk_bound() >= threshold_m) continue;
+        if (is_translation(p)) {
+          if (translation_min(p) < threshold_m) return k + 1;
+          continue;
+        }
         const double d0 = detail::distance(detail::BoxFrame(es[k - 1].box), f.frames[i][k - 1]);
         const double d1 = detail::distance(detail::BoxFrame(es[k].box), f.frames[i][k]);
         double best = std::min(d0, d1), bf = 0.0;
@@ -420,8 +480,11 @@ std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vec
     throw GeometryError("time_to_collision: step_s must be > 0 and finite, got step_s=" + detail::fmt_double(step_s) +
                         " horizon_s=" + detail::fmt_double(horizon_s));
   // The axes are evaluated once (the same values axis_x() / axis_y() return each time).
+  // Touching counts, within tolerance::kOnBoundary_m: boxes that touch exactly at a grid time in one frame
+  // must not miss that time by rounding in a rotated or translated one.
+  constexpr double tol = tolerance::kOnBoundary_m;
   detail::BoxFrame fe(ego), fo(other);
-  if (detail::overlaps(fe, fo)) return 0.0;
+  if (detail::overlaps_within(fe, fo, tol)) return 0.0;
   // Relative motion is a pure translation, so the overlap times form one interval [t_in, t_out], found by
   // clipping against each of the four separating axes (continuous SAT).
   const Eigen::Vector2d v = other_velocity_mps - ego_velocity_mps;
@@ -431,7 +494,7 @@ std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vec
   for (const auto& n : axes) {
     const double ra = ego.half_length_m * std::abs(fe.ax.dot(n)) + ego.half_width_m * std::abs(fe.ay.dot(n));
     const double rb = other.half_length_m * std::abs(fo.ax.dot(n)) + other.half_width_m * std::abs(fo.ay.dot(n));
-    const double c = d.dot(n), w = v.dot(n), r = ra + rb;
+    const double c = d.dot(n), w = v.dot(n), r = ra + rb + tol;
     // Need |c + w t| <= r.
     if (w == 0.0) {
       if (std::abs(c) > r) return std::nullopt;
@@ -451,7 +514,7 @@ std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vec
     detail::BoxFrame a = fe, b = fo;
     a.center = ego.center + ego_velocity_mps * t;
     b.center = other.center + other_velocity_mps * t;
-    if (detail::overlaps(a, b)) return t;
+    if (detail::overlaps_within(a, b, tol)) return t;
   }
   return std::nullopt;
 }

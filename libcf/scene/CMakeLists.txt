@@ -1,4 +1,4 @@
-add_library(cf_scene src/scene.cpp)
+add_library(cf_scene src/scene.cpp src/transform.cpp)
 add_library(cf::scene ALIAS cf_scene)
 target_include_directories(cf_scene PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

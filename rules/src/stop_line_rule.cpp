@@ -12,7 +12,7 @@
 // evidence; the interval fails when the gap shrank by more than tolerance::kStopLineForward_m during it to
 // less than min_stop_distance_m (crossing included): an ego standing within the margin passes. Measured: the
 // minimum of g over the required times (+inf when none). A line is on the approach once a dense state has
-// some point of the front edge at or before it (max gap >= 0), the front midpoint within its lateral extent
+// some point of the front edge at or before it (max gap >= -1 um, tolerance::kOnBoundary_m), the front midpoint within its lateral extent
 // (widened by half the ego width), the ego heading towards it, and (when the line lists lanes) the ego
 // centre inside one of its lanes. It is tracked until the rollout ends, until the front point passes the line
 // outside its lateral extent (the ego went by, not across), or until the whole front edge is across at a
@@ -33,6 +33,9 @@ using cf::geometry::DirectedLine;
 using cf::geometry::RolloutState;
 using cf::scene::SignalState;
 using cf::scene::StopControl;
+
+/// A front edge within this of the line is on it (boundary-inclusive in any frame).
+constexpr double kOnLine_m = cf::geometry::tolerance::kOnBoundary_m;
 
 struct Interval {
   std::int64_t t0, t1;  // closed, microseconds
@@ -195,7 +198,7 @@ class StopLineRule final : public Rule {
       const StateFacts f = state_facts(ctx, sl, dl);
       std::size_t k0 = n;
       for (std::size_t k = 0; k < n && k0 == n; ++k)
-        if (f.gmax[k] >= 0 && f.lat[k] && f.aligned[k] && f.in_lane[k]) k0 = k;
+        if (f.gmax[k] >= -kOnLine_m && f.lat[k] && f.aligned[k] && f.in_lane[k]) k0 = k;
       if (k0 == n) continue;
       if (!first_relevant) first_relevant = li;
       std::size_t k_hi = n - 1;  // last tracked dense state (inclusive)
@@ -207,7 +210,7 @@ class StopLineRule final : public Rule {
       std::vector<Interval> req = required_intervals(ctx, line, f, dl, k0, k_hi);
       // Left behind: the whole front edge across at a dense state when no stop is required there.
       for (std::size_t k = k0 + 1; k <= k_hi; ++k) {
-        if (!(f.gmax[k] < 0)) continue;
+        if (!(f.gmax[k] < -kOnLine_m)) continue;
         const std::int64_t t = states[k].t_us;
         const bool required = std::any_of(req.begin(), req.end(), [&](const Interval& iv) { return iv.t0 <= t && t <= iv.t1; });
         if (required) continue;
@@ -216,7 +219,8 @@ class StopLineRule final : public Rule {
         break;
       }
       for (const Interval& iv : req) {
-        if (cf::geometry::front_edge_gap(cf::geometry::state_at(ctx.rollout, iv.t0).box, dl).max_m < 0) continue;  // already across
+        if (cf::geometry::front_edge_gap(cf::geometry::state_at(ctx.rollout, iv.t0).box, dl).max_m < -kOnLine_m)
+          continue;  // already across
         recs.push_back(evaluate(ctx, dl, li, iv));
       }
     }

@@ -140,10 +140,11 @@ TEST(ObstaclesProperty, SweepMissesNoFastCrossing) {
   EXPECT_GT(between_dense, 20);  // collisions the dense states alone would miss
 }
 
-// A turning ego: reference poses on an arc (yaw rate w), rolled out on the dense grid.
+// A turning (or, one time in three, straight: then an agent that does not turn is a pure translation, whose
+// minimum is the exact hull distance) ego: reference poses on an arc (yaw rate w), rolled out on the dense grid.
 Rollout turning_ego(test::Rng& rng) {
   const double x0 = rng.uniform(-5, 5), y0 = rng.uniform(-5, 5), yaw0 = rng.uniform(-3, 3);
-  const double v = rng.uniform(0, 12), w = rng.uniform(-0.8, 0.8);
+  const double v = rng.uniform(0, 12), w = rng.bits() % 3 == 0 ? 0.0 : rng.uniform(-0.8, 0.8);  // some straight
   std::vector<std::int64_t> t;
   std::vector<Pose2> p;
   std::vector<double> sp;

@@ -71,7 +71,8 @@ double sweep_slack_m(const Rollout& ego);
 
 /// Time to collision under constant velocity: both boxes are translated along their velocities in steps of
 /// `step_s` up to `horizon_s`; returns the first time (s, a multiple of step_s, 0 if they overlap now) at
-/// which they overlap, or nullopt. Infinite (nullopt) for objects moving apart.
+/// which they overlap (touching within tolerance::kOnBoundary_m counts), or nullopt. Infinite (nullopt) for
+/// objects moving apart.
 std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vector2d& ego_velocity_mps,
                                         const OrientedBox& other, const Eigen::Vector2d& other_velocity_mps,
                                         double horizon_s, double step_s);

@@ -13,8 +13,9 @@ inline constexpr double kContinuousMin_m = 1e-4;
 /// traffic.stop_line: the ego "moves forward" towards a line when its front-edge gap shrinks by more than
 /// this (m) while a stop is required (an ego standing still within the margin passes).
 inline constexpr double kStopLineForward_m = 1e-3;
-/// Lane membership is boundary-inclusive: a point within this distance (m) of a lane's outline counts as
-/// inside that lane, whatever the orientation of the frame (a centre on a shared lane line is in both).
+/// Lane membership and "at the line" tests are boundary-inclusive: a point within this distance (m) of a lane's
+/// outline counts as inside that lane (a centre on a shared lane line is in both), a front edge this close to a
+/// stop line is at it, whatever the frame.
 inline constexpr double kOnBoundary_m = 1e-6;
 /// Drivable polygons are welded before their union: vertices within this distance (m) of a vertex or an
 /// edge of another polygon are snapped onto it, so rounding never opens a gap between adjacent polygons.
