@@ -16,6 +16,7 @@ Registry builtin_rules(const Thresholds& t) {
   r.add(make_blocked_lane_rule(t.blocked_lane));
   r.add(make_pedestrian_conflict_rule(t.pedestrian_conflict));
   r.add(make_route_consistency_rule(t.route));
+  r.add(make_kinematics_feasibility_rule(t.kinematics));
   return r;
 }
 

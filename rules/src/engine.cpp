@@ -105,6 +105,7 @@ double decision_threshold(std::string_view rule, const Thresholds& t) {
   if (rule == kPedestrianConflict) return t.pedestrian_conflict.max_speed_mps;
   if (rule == kRouteConsistency) return t.route.max_heading_deviation_rad;
   if (rule == kFollowerBraking) return t.reactive.max_follower_decel_mps2;
+  if (rule == kKinematicsFeasibility) return 1.0;  // a ratio (value / limit), limits in t.kinematics
   return 0.0;
 }
 
@@ -113,6 +114,7 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
   if (recorded.internal_error) return Verdict::kFail;
   const std::string_view rule = recorded.rule;
   if (rule == kBlockedLane) return blocked_decide(recorded.evidence, t).verdict;
+  if (rule == kKinematicsFeasibility) return kinematics_decide(recorded.evidence, t).verdict;
   if (recorded.verdict == Verdict::kNotApplicable) return Verdict::kNotApplicable;
   const double m = recorded.measured;
   bool fails = false;

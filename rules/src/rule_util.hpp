@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <string_view>
 #include <utility>
 #include <vector>
@@ -27,6 +28,7 @@ inline constexpr std::string_view kBlockedLane = "traffic.blocked_lane";
 inline constexpr std::string_view kPedestrianConflict = "vru.pedestrian_conflict";
 inline constexpr std::string_view kRouteConsistency = "route.consistency";
 inline constexpr std::string_view kFollowerBraking = "safety.follower_braking";
+inline constexpr std::string_view kKinematicsFeasibility = "kinematics.feasibility";
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -71,6 +73,28 @@ inline bool follower_braking_fails(double measured_mps2, const Thresholds& t) {
 inline bool route_fails(double measured_rad, const Thresholds& t) {
   return measured_rad > t.route.max_heading_deviation_rad;
 }
+
+/// kinematics.feasibility (kinematics_feasibility_rule.cpp): the quantities it bounds, in evidence-index order
+/// (accel, decel, lateral accel, curvature, sideslip, speed mismatch, reverse distance), their limits and the
+/// decision from the recorded per-quantity maxima.
+inline constexpr std::size_t kKinematicsQuantities = 7;
+const char* kinematics_quantity_name(std::size_t q);
+double kinematics_limit(std::size_t q, const Thresholds& t);
+struct KinematicsDecision {
+  Verdict verdict = Verdict::kNotApplicable;
+  double ratio = 0.0;  ///< largest value / limit
+  int quantity = -1;   ///< index of that quantity
+};
+KinematicsDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t);
+/// Per-quantity maxima of a trajectory's valid samples in [0, horizon_us] (see the rule file for the model).
+/// Throws std::invalid_argument on a non-finite sample or non-increasing times.
+struct KinematicsMeasure {
+  double max[kKinematicsQuantities] = {0, 0, 0, 0, 0, 0, 0};
+  std::optional<std::int64_t> first_violation_us;  ///< end of the first interval exceeding a limit
+  std::size_t samples = 0;
+};
+KinematicsMeasure measure_kinematics(const cf::scene::Trajectory& tr, std::int64_t horizon_us, bool reverse_allowed,
+                                     const Thresholds& t);
 
 /// traffic.blocked_lane from its evidence (distance_ahead_m, lateral_clearance_m) per blocker: the verdict,
 /// the measured value (minimum lateral clearance of the blockers in range) and the index of that blocker.

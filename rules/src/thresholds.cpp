@@ -89,6 +89,15 @@ const std::vector<FieldSpec>& field_table() {
        &dbl<&Thresholds::reactive, &ReactiveConfig::follower_max_heading_diff_rad>, nullptr, 0, false, kPi},
       {"reactive", "stopped_speed_mps", &dbl<&Thresholds::reactive, &ReactiveConfig::stopped_speed_mps>, nullptr, 0,
        false, kInf},
+      {"kinematics", "max_accel_mps2", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_accel_mps2>, nullptr, 0, true, kInf},
+      {"kinematics", "max_decel_mps2", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_decel_mps2>, nullptr, 0, true, kInf},
+      {"kinematics", "max_lateral_accel_mps2", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_lateral_accel_mps2>, nullptr, 0, true, kInf},
+      {"kinematics", "wheelbase_m", &dbl<&Thresholds::kinematics, &KinematicsConfig::wheelbase_m>, nullptr, 0, true, kInf},
+      {"kinematics", "max_steer_rad", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_steer_rad>, nullptr, 0, true, kPi / 2},
+      {"kinematics", "max_sideslip_rad", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_sideslip_rad>, nullptr, 0, true, kPi / 2},
+      {"kinematics", "max_speed_mismatch_mps", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_speed_mismatch_mps>, nullptr, 0, true, kInf},
+      {"kinematics", "max_reverse_m", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_reverse_m>, nullptr, 0, true, kInf},
+      {"kinematics", "min_step_m", &dbl<&Thresholds::kinematics, &KinematicsConfig::min_step_m>, nullptr, 0, true, kInf},
   };
   return table;
 }

@@ -53,6 +53,7 @@ inline RuleCase load_case(const std::filesystem::path& path) {
   if (c.doc.contains("intent")) {
     const auto& in = c.doc["intent"];
     if (in.contains("target_lane_id")) c.intent.target_lane_id = in["target_lane_id"].get<std::string>();
+    if (in.contains("reverse_allowed")) c.intent.reverse_allowed = in["reverse_allowed"].get<bool>();
     if (in.contains("route_lane_id")) c.intent.route_lane_id = in["route_lane_id"].get<std::string>();
   }
   if (c.doc.contains("thresholds")) {

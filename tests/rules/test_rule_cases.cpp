@@ -104,6 +104,14 @@ Thresholds random_decision_thresholds(std::mt19937_64& rng, Thresholds t) {
   t.pedestrian_conflict.max_speed_mps = uniform(rng, 0.0, 12.0);
   t.route.max_heading_deviation_rad = uniform(rng, 0.0, 3.2);
   t.reactive.max_follower_decel_mps2 = uniform(rng, 0.0, 10.0);
+  t.kinematics.max_accel_mps2 = uniform(rng, 0.5, 10.0);
+  t.kinematics.max_decel_mps2 = uniform(rng, 0.5, 15.0);
+  t.kinematics.max_lateral_accel_mps2 = uniform(rng, 0.5, 12.0);
+  t.kinematics.wheelbase_m = uniform(rng, 1.5, 4.0);
+  t.kinematics.max_steer_rad = uniform(rng, 0.1, 1.2);
+  t.kinematics.max_sideslip_rad = uniform(rng, 0.05, 1.0);
+  t.kinematics.max_speed_mismatch_mps = uniform(rng, 0.1, 5.0);
+  t.kinematics.max_reverse_m = uniform(rng, 0.1, 10.0);
   return t;
 }
 

@@ -639,7 +639,7 @@ struct SweepField {
 };
 // The decision thresholds (rules::decision_threshold plus the blocked-lane range, which rederive applies to
 // the recorded evidence).
-constexpr std::array<SweepField, 10> kSweepable = {{
+constexpr std::array<SweepField, 18> kSweepable = {{
     {"clearance", "min_clearance_m"},
     {"ttc", "min_ttc_s"},
     {"drivable_area", "margin_m"},
@@ -650,6 +650,14 @@ constexpr std::array<SweepField, 10> kSweepable = {{
     {"blocked_lane", "min_lateral_clearance_m"},
     {"pedestrian_conflict", "max_speed_mps"},
     {"route", "max_heading_deviation_rad"},
+    {"kinematics", "max_accel_mps2"},
+    {"kinematics", "max_decel_mps2"},
+    {"kinematics", "max_lateral_accel_mps2"},
+    {"kinematics", "wheelbase_m"},
+    {"kinematics", "max_steer_rad"},
+    {"kinematics", "max_sideslip_rad"},
+    {"kinematics", "max_speed_mismatch_mps"},
+    {"kinematics", "max_reverse_m"},
 }};
 
 Diagnostic sweep_error(const std::string& msg) {

@@ -684,6 +684,80 @@ s = base_scene("route_na", ego_y=-20.0)
 case(R, "not_applicable", "ego 20 m from the route at t0 (more than route.max_route_distance_m = 10 m)", s,
      straight(0, -20.0, 10), {"verdict": "not_applicable"})
 
+# ---------------------------------------------------------------- kinematics.feasibility (ratio <= 1)
+# Limits (thresholds.hpp KinematicsConfig): accel 6.0, decel 9.0, lateral 8.8 m/s^2, curvature tan(0.6) / 2.7,
+# sideslip 0.25 rad, speed mismatch 2.0 m/s, reverse 0.5 m. Measured = the largest value / limit. Samples every
+# 0.5 s like a decoded candidate (traj_from step 500000) unless stated.
+R = "kinematics.feasibility"
+K_DECEL, K_LAT, K_SLIP, K_REV = 9.0, 8.8, 0.25, 0.5
+K_CURV = math.tan(0.6) / 2.7
+
+
+def circle_traj(v, radius, step_us=500000, sign=1.0):
+    """Constant speed v on a circle of the given radius, turning left (sign 1) or right, starting at the origin."""
+    def f(t):
+        psi = sign * v * t / radius
+        return (radius * math.sin(abs(psi)), sign * radius * (1.0 - math.cos(psi)), psi, v)
+    return traj_from(f, step_us=step_us)
+
+
+def circle_values(v, radius, step_s=0.5):
+    """Lateral acceleration and curvature the rule measures on circle_traj samples: chord 2 R sin(dpsi / 2)."""
+    dpsi = v * step_s / radius
+    ds = 2.0 * radius * math.sin(dpsi / 2.0)
+    return ds / step_s * dpsi / step_s, dpsi / max(ds, 0.2)
+
+
+s = base_scene("kin_pass")
+case(R, "pass", "brakes at 4 m/s^2 from 10 m/s (0.1 s samples): decel ratio 4 / 9", s, braking(0, 10, 4),
+     {"verdict": "pass", "measured": 4.0 / K_DECEL, "tolerance": 1e-9, "first_violation_us": None})
+case(R, "fail", "brakes at 12 m/s^2: no car can", s, braking(0, 10, 12),
+     {"verdict": "fail", "measured": 12.0 / K_DECEL, "tolerance": 1e-9, "first_violation_us": 100000})
+for a, verdict, nm in ((9.05, "fail", "just_outside"), (8.95, "pass", "just_inside")):
+    case(R, nm, "brakes at %.2f m/s^2 (limit 9.0)" % a, s, braking(0, 10, a),
+         {"verdict": verdict, "measured": a / K_DECEL, "tolerance": 1e-9,
+          "first_violation_us": 100000 if verdict == "fail" else None})
+s1 = base_scene("kin_na")
+case(R, "not_applicable", "a single sample at t0: nothing to drive", s1, traj_from(lambda t: (0, 0, 0, 10), horizon_us=0),
+     {"verdict": "not_applicable"})
+# Lateral acceleration on a circle at 0.5 s samples.
+for radius, nm in ((11.2, "lateral_just_outside"), (11.5, "lateral_just_inside")):
+    lat, curv = circle_values(10.0, radius)
+    verdict = "fail" if lat > K_LAT else "pass"
+    case(R, nm, "10 m/s on a circle of radius %.1f m: lateral %.3f m/s^2 (limit 8.8)" % (radius, lat), s,
+         circle_traj(10.0, radius), {"verdict": verdict, "measured": lat / K_LAT, "tolerance": 1e-9})
+case(R, "too_sharp_turn", "15 m/s on a 2 m radius", s, circle_traj(15.0, 2.0, step_us=100000),
+     {"verdict": "fail"})
+# Curvature at walking pace (lateral acceleration small).
+for radius, nm in ((3.9, "curvature_just_outside"), (4.1, "curvature_just_inside")):
+    lat, curv = circle_values(1.0, radius)
+    verdict = "fail" if curv > K_CURV else "pass"
+    case(R, nm, "1 m/s on a circle of radius %.1f m (minimum turning radius 3.98 m)" % radius, base_scene("kin_c", ego_v=1.0),
+         circle_traj(1.0, radius), {"verdict": verdict, "measured": curv / K_CURV, "tolerance": 1e-9})
+# Sideways: a 3 m jump to the left between t = 1.0 and 1.5 s, heading kept at 0.
+tr = traj_from(lambda t: (10.0 * t, 3.0 if t > 1.25 else 0.0, 0.0, 10.0), step_us=500000)
+case(R, "sideways_jump", "3 m sideways in 0.5 s at 10 m/s: the car moves 31 deg off its heading", s, tr,
+     {"verdict": "fail", "measured": math.atan2(3.0, 5.0) / K_SLIP, "tolerance": 1e-9, "first_violation_us": 1500000})
+tr = traj_from(lambda t: (10.0 * t * math.cos(0.24), 10.0 * t * math.sin(0.24), 0.0, 10.0), step_us=500000)
+case(R, "sideslip_just_inside", "moves 0.24 rad off its heading (limit 0.25)", s, tr,
+     {"verdict": "pass", "measured": 0.24 / K_SLIP, "tolerance": 1e-9})
+tr = traj_from(lambda t: (10.0 * t * math.cos(0.26), 10.0 * t * math.sin(0.26), 0.0, 10.0), step_us=500000)
+case(R, "sideslip_just_outside", "moves 0.26 rad off its heading", s, tr,
+     {"verdict": "fail", "measured": 0.26 / K_SLIP, "tolerance": 1e-9, "first_violation_us": 500000})
+# Reversing 1 m/s for 4 s from standstill: 4 m backwards.
+s0 = base_scene("kin_rev", ego_v=0.0)
+tr = traj_from(lambda t: (-min(t, 4.0) * 1.0, 0.0, 0.0, -1.0 if t > 0 else 0.0), step_us=500000)
+tr["speed_mps"][0] = 0.0
+case(R, "reverse", "reverses 4 m where the intent does not allow it", s0, tr,
+     {"verdict": "fail", "measured": 4.0 / K_REV, "tolerance": 1e-9})
+case(R, "reverse_allowed", "the same with reversing in the intent (the start from 0 to -1 m/s in 0.5 s: "
+     "2 m/s^2 accel magnitude; the first half-interval average speed mismatch 0.5 m/s)", s0, tr,
+     {"verdict": "pass"}, intent={"reverse_allowed": True})
+# A forward jump: 20 m in one 0.5 s interval at a declared 10 m/s.
+tr = traj_from(lambda t: (10.0 * t + (15.0 if t > 1.25 else 0.0), 0.0, 0.0, 10.0), step_us=500000)
+case(R, "forward_jump", "jumps 15 m ahead in 0.5 s: speed mismatch 30 m/s", s, tr,
+     {"verdict": "fail", "measured": 30.0 / 2.0, "tolerance": 1e-9, "first_violation_us": 1500000})
+
 
 def main():
     for rule, name, c in CASES:

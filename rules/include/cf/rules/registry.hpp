@@ -45,8 +45,10 @@ std::shared_ptr<const Rule> make_blocked_lane_rule(const BlockedLaneConfig& c);
 std::shared_ptr<const Rule> make_pedestrian_conflict_rule(const PedestrianConflictConfig& c);
 std::shared_ptr<const Rule> make_route_consistency_rule(const RouteConfig& c);
 std::shared_ptr<const Rule> make_follower_braking_rule(const ReactiveConfig& c);
+std::shared_ptr<const Rule> make_kinematics_feasibility_rule(const KinematicsConfig& c);
 
-/// All ten built-in rules (the paper's checks, route.consistency and safety.follower_braking).
+/// All eleven built-in rules (the paper's checks, route.consistency, safety.follower_braking and
+/// kinematics.feasibility).
 Registry builtin_rules(const Thresholds& t);
 
 }  // namespace cf::rules

@@ -127,6 +127,26 @@ struct ReactiveConfig {
   double stopped_speed_mps = 0.05;       ///< contact classes: "stopped" at or below this (nuPlan 0.05 m/s), structural
 };
 
+/// kinematics.feasibility: the candidate is drivable by a passenger car (cfgen's addition for the paper's
+/// "trajectory feasibility" check, Figure 2; the paper gives no numbers). Defaults are physical limits, not comfort
+/// limits (an emergency stop stays feasible); docs/rules.md gives every source. All but min_step_m are decision
+/// thresholds (rederive re-thresholds the recorded per-quantity maxima exactly).
+struct KinematicsConfig {
+  double max_accel_mps2 = 6.0;          ///< largest dv/dt: 0-100 km/h in 4.6 s, the quick end of ordinary cars
+  double max_decel_mps2 = 9.0;          ///< largest -dv/dt: full ABS braking on dry asphalt, mu ~ 0.9 (0.92 g)
+  double max_lateral_accel_mps2 = 8.8;  ///< largest (path speed) x (yaw rate): tyre grip on dry asphalt, 0.9 g
+  double wheelbase_m = 2.7;             ///< minimum turning radius L / tan(max_steer_rad) = 3.98 m at the rear
+  double max_steer_rad = 0.6;           ///< axle (a compact car's 10.9 m kerb-to-kerb turning circle); 34 deg
+  double max_sideslip_rad = 0.25;       ///< heading vs direction of motion (chord between samples vs mean heading;
+                                        ///< 0 on any circular arc); cfgen's choice, above log pose noise
+  double max_speed_mismatch_mps = 2.0;  ///< |chord length / dt - mean signed speed| (a jump, a speed that disagrees
+                                        ///< with the motion); cfgen's choice
+  double max_reverse_m = 0.5;           ///< distance driven backwards when the intent does not allow reversing;
+                                        ///< cfgen's choice (log pose noise of a standing car)
+  double min_step_m = 0.2;              ///< direction of motion (sideslip, reversing) only over steps at least this
+                                        ///< long; curvature = heading change / max(step, this). Structural
+};
+
 /// All thresholds of the rule engine. Recorded (as JSON plus digest) with every output.
 struct Thresholds {
   RolloutConfig rollout;
@@ -140,6 +160,7 @@ struct Thresholds {
   PedestrianConflictConfig pedestrian_conflict;
   RouteConfig route;
   ReactiveConfig reactive;
+  KinematicsConfig kinematics;
 };
 
 }  // namespace cf::rules
