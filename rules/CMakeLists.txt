@@ -19,6 +19,7 @@ add_library(cf_rules
   src/pedestrian_conflict_rule.cpp
   src/route_consistency_rule.cpp
   src/kinematics_feasibility_rule.cpp
+  src/comfort_rule.cpp
 )
 add_library(cf::rules ALIAS cf_rules)
 target_include_directories(cf_rules PUBLIC

@@ -87,7 +87,7 @@ CheckReport RuleEngine::check(const SceneContext& geo, const cf::scene::Scene& s
       r.internal_error = true;
       r.detail = std::string("internal error: ") + e.what();
     }
-    if (r.verdict == Verdict::kFail || r.internal_error) report.executable = false;
+    if (blocks_executable(r, r.verdict, thresholds_)) report.executable = false;
     report.results.push_back(std::move(r));
   }
   return report;
@@ -105,7 +105,7 @@ double decision_threshold(std::string_view rule, const Thresholds& t) {
   if (rule == kPedestrianConflict) return t.pedestrian_conflict.max_speed_mps;
   if (rule == kRouteConsistency) return t.route.max_heading_deviation_rad;
   if (rule == kFollowerBraking) return t.reactive.max_follower_decel_mps2;
-  if (rule == kKinematicsFeasibility) return 1.0;  // a ratio (value / limit), limits in t.kinematics
+  if (rule == kKinematicsFeasibility || rule == kComfort) return 1.0;  // a ratio (value / limit), limits in t.kinematics
   return 0.0;
 }
 
@@ -115,6 +115,7 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
   const std::string_view rule = recorded.rule;
   if (rule == kBlockedLane) return blocked_decide(recorded.evidence, t).verdict;
   if (rule == kKinematicsFeasibility) return kinematics_decide(recorded.evidence, t).verdict;
+  if (rule == kComfort) return comfort_decide(recorded.evidence, t).verdict;
   if (recorded.verdict == Verdict::kNotApplicable) return Verdict::kNotApplicable;
   const double m = recorded.measured;
   bool fails = false;
@@ -133,8 +134,14 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
 
 bool executable_from(const std::vector<RuleResult>& recorded, const Thresholds& t) {
   for (const auto& r : recorded)
-    if (r.internal_error || rederive(r, t) == Verdict::kFail) return false;
+    if (blocks_executable(r, rederive(r, t), t)) return false;
   return true;
+}
+
+bool blocks_executable(const RuleResult& r, Verdict verdict, const Thresholds& t) {
+  if (r.internal_error) return true;
+  if (verdict != Verdict::kFail) return false;
+  return r.rule != detail::kComfort || t.comfort.blocking != 0;
 }
 
 }  // namespace cf::rules

@@ -48,8 +48,8 @@ double kinematics_limit(std::size_t q, const Thresholds& t) {
   }
 }
 
-KinematicsDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t) {
-  KinematicsDecision d;
+RatioDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t) {
+  RatioDecision d;
   for (const auto& [qd, value] : evidence) {
     const auto q = static_cast<std::size_t>(qd);
     const double ratio = value / kinematics_limit(q, t);

@@ -29,6 +29,7 @@ inline constexpr std::string_view kPedestrianConflict = "vru.pedestrian_conflict
 inline constexpr std::string_view kRouteConsistency = "route.consistency";
 inline constexpr std::string_view kFollowerBraking = "safety.follower_braking";
 inline constexpr std::string_view kKinematicsFeasibility = "kinematics.feasibility";
+inline constexpr std::string_view kComfort = "comfort.nuplan";
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -80,12 +81,13 @@ inline bool route_fails(double measured_rad, const Thresholds& t) {
 inline constexpr std::size_t kKinematicsQuantities = 7;
 const char* kinematics_quantity_name(std::size_t q);
 double kinematics_limit(std::size_t q, const Thresholds& t);
-struct KinematicsDecision {
+/// The decision of a ratio rule (kinematics.feasibility, comfort.nuplan).
+struct RatioDecision {
   Verdict verdict = Verdict::kNotApplicable;
   double ratio = 0.0;  ///< largest value / limit
   int quantity = -1;   ///< index of that quantity
 };
-KinematicsDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t);
+RatioDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t);
 /// Per-quantity maxima of a trajectory's valid samples in [0, horizon_us] (see the rule file for the model).
 /// Throws std::invalid_argument on a non-finite sample or non-increasing times.
 struct KinematicsMeasure {
@@ -95,6 +97,18 @@ struct KinematicsMeasure {
 };
 KinematicsMeasure measure_kinematics(const cf::scene::Trajectory& tr, std::int64_t horizon_us, bool reverse_allowed,
                                      const Thresholds& t);
+
+/// comfort.nuplan (comfort_rule.cpp): lon accel, lon decel, lat accel, |jerk|, |lon jerk|, |yaw rate|,
+/// |yaw accel| in evidence-index order.
+inline constexpr std::size_t kComfortQuantities = 7;
+const char* comfort_quantity_name(std::size_t q);
+double comfort_limit(std::size_t q, const Thresholds& t);
+RatioDecision comfort_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t);
+struct ComfortMeasure {
+  double max[kComfortQuantities] = {0, 0, 0, 0, 0, 0, 0};
+  std::size_t samples = 0;
+};
+ComfortMeasure measure_comfort(const cf::scene::Trajectory& tr, std::int64_t horizon_us);
 
 /// traffic.blocked_lane from its evidence (distance_ahead_m, lateral_clearance_m) per blocker: the verdict,
 /// the measured value (minimum lateral clearance of the blockers in range) and the index of that blocker.

@@ -98,6 +98,14 @@ const std::vector<FieldSpec>& field_table() {
       {"kinematics", "max_speed_mismatch_mps", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_speed_mismatch_mps>, nullptr, 0, true, kInf},
       {"kinematics", "max_reverse_m", &dbl<&Thresholds::kinematics, &KinematicsConfig::max_reverse_m>, nullptr, 0, true, kInf},
       {"kinematics", "min_step_m", &dbl<&Thresholds::kinematics, &KinematicsConfig::min_step_m>, nullptr, 0, true, kInf},
+      {"comfort", "max_lon_accel_mps2", &dbl<&Thresholds::comfort, &ComfortConfig::max_lon_accel_mps2>, nullptr, 0, true, kInf},
+      {"comfort", "max_lon_decel_mps2", &dbl<&Thresholds::comfort, &ComfortConfig::max_lon_decel_mps2>, nullptr, 0, true, kInf},
+      {"comfort", "max_lat_accel_mps2", &dbl<&Thresholds::comfort, &ComfortConfig::max_lat_accel_mps2>, nullptr, 0, true, kInf},
+      {"comfort", "max_jerk_mps3", &dbl<&Thresholds::comfort, &ComfortConfig::max_jerk_mps3>, nullptr, 0, true, kInf},
+      {"comfort", "max_lon_jerk_mps3", &dbl<&Thresholds::comfort, &ComfortConfig::max_lon_jerk_mps3>, nullptr, 0, true, kInf},
+      {"comfort", "max_yaw_rate_radps", &dbl<&Thresholds::comfort, &ComfortConfig::max_yaw_rate_radps>, nullptr, 0, true, kInf},
+      {"comfort", "max_yaw_accel_radps2", &dbl<&Thresholds::comfort, &ComfortConfig::max_yaw_accel_radps2>, nullptr, 0, true, kInf},
+      {"comfort", "blocking", nullptr, &i64<&Thresholds::comfort, &ComfortConfig::blocking>, 0, false, 1},
   };
   return table;
 }

@@ -61,9 +61,11 @@ TEST_P(RuleCaseTest, MatchesExpected) {
       EXPECT_NEAR(static_cast<double>(*r->first_violation_us), exp["first_violation_us"].get<double>(), tol);
     }
   }
-  // The executable flag is the conjunction over applicable rules.
+  // The executable flag is the conjunction over applicable rules, comfort.nuplan only when it is blocking.
   bool all_ok = true;
-  for (const auto& x : rep.results) all_ok = all_ok && x.verdict != Verdict::kFail && !x.internal_error;
+  for (const auto& x : rep.results)
+    if (x.rule != "comfort.nuplan" || c.thresholds.comfort.blocking)
+      all_ok = all_ok && x.verdict != Verdict::kFail && !x.internal_error;
   EXPECT_EQ(rep.executable, all_ok);
 }
 
@@ -112,6 +114,14 @@ Thresholds random_decision_thresholds(std::mt19937_64& rng, Thresholds t) {
   t.kinematics.max_sideslip_rad = uniform(rng, 0.05, 1.0);
   t.kinematics.max_speed_mismatch_mps = uniform(rng, 0.1, 5.0);
   t.kinematics.max_reverse_m = uniform(rng, 0.1, 10.0);
+  t.comfort.max_lon_accel_mps2 = uniform(rng, 0.2, 5.0);
+  t.comfort.max_lon_decel_mps2 = uniform(rng, 0.2, 10.0);
+  t.comfort.max_lat_accel_mps2 = uniform(rng, 0.2, 10.0);
+  t.comfort.max_jerk_mps3 = uniform(rng, 0.5, 20.0);
+  t.comfort.max_lon_jerk_mps3 = uniform(rng, 0.5, 20.0);
+  t.comfort.max_yaw_rate_radps = uniform(rng, 0.05, 2.0);
+  t.comfort.max_yaw_accel_radps2 = uniform(rng, 0.05, 5.0);
+  t.comfort.blocking = static_cast<std::int64_t>(rng() & 1);
   return t;
 }
 

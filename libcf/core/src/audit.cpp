@@ -639,7 +639,7 @@ struct SweepField {
 };
 // The decision thresholds (rules::decision_threshold plus the blocked-lane range, which rederive applies to
 // the recorded evidence).
-constexpr std::array<SweepField, 18> kSweepable = {{
+constexpr std::array<SweepField, 25> kSweepable = {{
     {"clearance", "min_clearance_m"},
     {"ttc", "min_ttc_s"},
     {"drivable_area", "margin_m"},
@@ -658,6 +658,13 @@ constexpr std::array<SweepField, 18> kSweepable = {{
     {"kinematics", "max_sideslip_rad"},
     {"kinematics", "max_speed_mismatch_mps"},
     {"kinematics", "max_reverse_m"},
+    {"comfort", "max_lon_accel_mps2"},
+    {"comfort", "max_lon_decel_mps2"},
+    {"comfort", "max_lat_accel_mps2"},
+    {"comfort", "max_jerk_mps3"},
+    {"comfort", "max_lon_jerk_mps3"},
+    {"comfort", "max_yaw_rate_radps"},
+    {"comfort", "max_yaw_accel_radps2"},
 }};
 
 Diagnostic sweep_error(const std::string& msg) {

@@ -159,10 +159,11 @@ void append_kinematics_json(std::string& s, const KinematicsReport& k, const Can
   s.append("}}");
 }
 
-std::vector<std::string> failed_rules(const std::vector<rules::RuleResult>& rs) {
+/// The rules that make a candidate non-executable (an informative comfort.nuplan failure is not one).
+std::vector<std::string> failed_rules(const std::vector<rules::RuleResult>& rs, const rules::Thresholds& t) {
   std::vector<std::string> out;
   for (const auto& r : rs)
-    if (r.verdict == rules::Verdict::kFail || r.internal_error) out.push_back(r.rule);
+    if (rules::blocks_executable(r, r.verdict, t)) out.push_back(r.rule);
   return out;
 }
 
@@ -253,7 +254,7 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
   const Checked& fb_checked = *fb_kept;
   out.fallback_executable = fb_checked.report.executable;
   out.fallback_option = to_string(fallback.option);
-  const std::vector<std::string> fb_failed = failed_rules(fb_checked.report.results);
+  const std::vector<std::string> fb_failed = failed_rules(fb_checked.report.results, engine_.thresholds());
   for (std::size_t i = 0; i < fb_failed.size(); ++i) out.fallback_failures += (i ? "," : "") + fb_failed[i];
   std::string fallback_block = "{\"executable\":" + std::string(fb_checked.report.executable ? "true" : "false") +
                                ",\"option\":" + json_string(out.fallback_option) + ",\"options_tried\":" +
@@ -272,7 +273,7 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
     t.forced = forced;
     t.executable = reference || c.report.executable;
     t.fallback_used = !t.executable;
-    t.failed_rules = failed_rules(c.report.results);
+    t.failed_rules = failed_rules(c.report.results, engine_.thresholds());
     if (t.fallback_used) t.fallback_failed_rules = fb_failed;
     const Target8& tgt = t.fallback_used ? fb_checked.target : c.target;
     // Appended piece by piece into one buffer (no temporaries); the text is the same as concatenating

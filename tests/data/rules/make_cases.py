@@ -758,6 +758,30 @@ tr = traj_from(lambda t: (10.0 * t + (15.0 if t > 1.25 else 0.0), 0.0, 0.0, 10.0
 case(R, "forward_jump", "jumps 15 m ahead in 0.5 s: speed mismatch 30 m/s", s, tr,
      {"verdict": "fail", "measured": 30.0 / 2.0, "tolerance": 1e-9, "first_violation_us": 1500000})
 
+# ---------------------------------------------------------------- comfort.nuplan (ratio <= 1, informative)
+# nuPlan/NAVSIM bounds: lon accel [-4.05, 2.40] m/s^2, |lat| 4.89, |jerk| 8.37, |lon jerk| 4.13 m/s^3,
+# |yaw rate| 0.95 rad/s, |yaw accel| 1.93 rad/s^2. Finite differences of the samples as given.
+R = "comfort.nuplan"
+s = base_scene("comfort_pass")
+case(R, "pass", "brakes at 2 m/s^2 from 10 m/s, 0.5 s samples (the stop at 5 s is beyond the horizon)", s,
+     traj_from(lambda t: (10 * t - t * t, 0.0, 0.0, 10 - 2 * t), step_us=500000),
+     {"verdict": "pass", "measured": 2.0 / 4.05, "tolerance": 1e-9})
+# Braking at a from 20 m/s with 0.5 s samples: no stop before the horizon, so no jerk; decel ratio a / 4.05.
+for a, verdict, nm in ((4.10, "fail", "just_outside"), (4.00, "pass", "just_inside")):
+    tr = braking(0, 20, a)
+    tr = {**tr, "t_us": tr["t_us"][::5], "poses": tr["poses"][::5], "speed_mps": tr["speed_mps"][::5]}
+    case(R, nm, "brakes at %.2f m/s^2 from 20 m/s (0.5 s samples); still executable: comfort is informative" % a,
+         base_scene("comfort_b", ego_v=20.0), tr, {"verdict": verdict, "measured": a / 4.05, "tolerance": 1e-9})
+tr = braking(0, 10, 6.0)
+case(R, "fail", "a 6 m/s^2 stop (0.1 s samples): deceleration and jerk above the bounds, still executable", s, tr,
+     {"verdict": "fail"})
+s = base_scene("comfort_blocking")
+tr = braking(0, 10, 6.0)
+case(R, "blocking", "the same 6 m/s^2 stop with comfort.blocking = 1: not executable", s, tr, {"verdict": "fail"},
+     thresholds={"comfort": {"blocking": 1}})
+case(R, "not_applicable", "a single sample at t0", s1, traj_from(lambda t: (0, 0, 0, 10), horizon_us=0),
+     {"verdict": "not_applicable"})
+
 
 def main():
     for rule, name, c in CASES:

@@ -47,8 +47,12 @@ class RuleEngine {
 /// name keeps the recorded verdict.
 Verdict rederive(const RuleResult& recorded, const Thresholds& t);
 
-/// Executable iff no result rederives to kFail and none is an internal error.
+/// Executable iff no result blocks (blocks_executable with its rederived verdict).
 bool executable_from(const std::vector<RuleResult>& recorded, const Thresholds& t);
+
+/// Whether a result with this verdict makes the candidate non-executable: an internal error or a failure,
+/// except a comfort.nuplan failure while thresholds.comfort.blocking = 0 (informative).
+bool blocks_executable(const RuleResult& r, Verdict verdict, const Thresholds& t);
 
 /// The decision threshold of a built-in rule under `t` (what RuleResult::threshold records), or 0.
 double decision_threshold(std::string_view rule, const Thresholds& t);

@@ -147,6 +147,19 @@ struct KinematicsConfig {
                                         ///< long; curvature = heading change / max(step, this). Structural
 };
 
+/// comfort.nuplan: nuPlan's / NAVSIM's ego comfort bounds (nuplan-devkit ego_is_comfortable, NAVSIM PDM scorer
+/// pdm_comfort_metrics.py). Informative unless blocking = 1. All but blocking are decision thresholds.
+struct ComfortConfig {
+  double max_lon_accel_mps2 = 2.40;     ///< nuPlan/NAVSIM max_lon_accel
+  double max_lon_decel_mps2 = 4.05;     ///< nuPlan/NAVSIM min_lon_accel = -4.05
+  double max_lat_accel_mps2 = 4.89;     ///< nuPlan/NAVSIM max_abs_lat_accel
+  double max_jerk_mps3 = 8.37;          ///< nuPlan/NAVSIM max_abs_mag_jerk
+  double max_lon_jerk_mps3 = 4.13;      ///< nuPlan/NAVSIM max_abs_lon_jerk
+  double max_yaw_rate_radps = 0.95;     ///< nuPlan/NAVSIM max_abs_yaw_rate
+  double max_yaw_accel_radps2 = 1.93;   ///< nuPlan/NAVSIM max_abs_yaw_accel
+  std::int64_t blocking = 0;            ///< 1: a comfort failure makes the candidate non-executable; 0: recorded only
+};
+
 /// All thresholds of the rule engine. Recorded (as JSON plus digest) with every output.
 struct Thresholds {
   RolloutConfig rollout;
@@ -161,6 +174,7 @@ struct Thresholds {
   RouteConfig route;
   ReactiveConfig reactive;
   KinematicsConfig kinematics;
+  ComfortConfig comfort;
 };
 
 }  // namespace cf::rules
