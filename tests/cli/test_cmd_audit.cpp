@@ -33,10 +33,12 @@ void expect_confusion(const json& j, const Counts& c, const std::string& what) {
 }
 
 /// The label of a tuple's recorded rule results when safety.clearance fails below `min_clearance_m` and every
-/// other rule keeps its recorded verdict (what re-thresholding clearance alone must give).
+/// other rule keeps its recorded verdict (what re-thresholding clearance alone must give). comfort.nuplan is
+/// informative under the default thresholds (comfort.blocking = 0): its failure does not change the label.
 bool label_with_clearance(const json& t, double min_clearance_m) {
   for (const auto& r : t.at("rules")) {
     if (r.at("internal_error").get<bool>()) return false;
+    if (r.at("rule") == "comfort.nuplan") continue;
     if (r.at("rule") == "safety.clearance") {
       if (r.at("verdict") == "not_applicable") continue;
       if (!r.at("measured").is_null() && r.at("measured").get<double>() < min_clearance_m) return false;
