@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cf/base/atomic_file.hpp"
+#include "cf/base/output_lock.hpp"
 #include "cf/io/bench2drive.hpp"
 #include "cf/io/native_scene.hpp"
 #include "bench2drive_inputs.hpp"
@@ -42,6 +43,18 @@ int run(const ConvertArgs& a) {
     std::cerr << a.out_dir << ": cannot create output directory: " << ec.message() << "\n";
     return 1;
   }
+  // One converter per output directory (".cfgen-convert.lock"); scene temporaries of dead converters go.
+  std::unique_ptr<cf::OutputLock> lock;
+  try {
+    lock = std::make_unique<cf::OutputLock>((fs::path(a.out_dir) / ".cfgen-convert.lock").string(),
+                                            "the scene directory " + a.out_dir);
+  } catch (const cf::OutputError& e) {
+    std::cerr << "cfgen convert: " << e.what() << "\n";
+    return 1;
+  }
+  cf::remove_stale_temporaries(a.out_dir, [](const std::string& t) {
+    return t.size() > 5 && t.compare(t.size() - 5, 5, ".json") == 0;
+  });
   bool stopped = false;
   std::int64_t clip_failures = 0;
   for (const auto& clip : clips) {

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cf/base/atomic_file.hpp"
+#include "cf/base/output_lock.hpp"
 #include "cf/base/ordered_parallel.hpp"
 #include "cf/core/generate.hpp"
 #include "cf/core/instruction_library.hpp"
@@ -204,6 +205,7 @@ int run_generate(const GenerateArgs& a) {
   // Output: JSONL file, or learner shards.
   TupleOutput out;
   std::unique_ptr<AtomicFile> jsonl;
+  std::unique_ptr<OutputLock> jsonl_lock;
 #ifdef CF_HAVE_EXPORT
   std::optional<exporting::ExportOptions> ex_opt;
   std::unique_ptr<exporting::Exporter> exporter;
@@ -254,7 +256,16 @@ int run_generate(const GenerateArgs& a) {
   }
 #endif
   if (!out.write) {
-    jsonl = std::make_unique<AtomicFile>(a.output);
+    try {
+      jsonl_lock = std::make_unique<OutputLock>(a.output + ".lock", a.output);
+      const std::string target = std::filesystem::path(a.output).filename().string();
+      const std::string parent = std::filesystem::path(a.output).parent_path().string();
+      remove_stale_temporaries(parent.empty() ? "." : parent, [&](const std::string& t) { return t == target; });
+      jsonl = std::make_unique<AtomicFile>(a.output);
+    } catch (const OutputError& e) {
+      std::cerr << "cfgen generate: " << e.what() << "\n";
+      return 1;
+    }
     out.write = [&](const std::string& line) {
       jsonl->write(line);
       jsonl->write("\n");

@@ -49,7 +49,8 @@ int run_verify(const ShardsArgs& a) {
     return 1;
   }
   print_status(*st, a.quiet);
-  return st->ok() ? 0 : 1;
+  if (!st->dataset_manifest_problem.empty()) std::cout << "dataset manifest: " << st->dataset_manifest_problem << "\n";
+  return st->ok() && st->dataset_manifest_problem.empty() ? 0 : 1;
 }
 
 int run_merge(const ShardsArgs& a) {

@@ -2,6 +2,7 @@
 #include <exception>
 #include <iostream>
 
+#include "cf/base/atomic_file.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     const int rc = app.exit(e);
     return rc == 0 ? 0 : 1;
+  } catch (const cf::OutputError& e) {  // full disk, file-size limit, locked output
+    std::cerr << "cfgen: error: " << e.what() << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "cfgen: internal error: " << e.what() << "\n";
     return 2;

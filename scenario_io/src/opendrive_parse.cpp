@@ -241,6 +241,7 @@ class Parser {
 
   // -- elements ---------------------------------------------------------------------------------------
   void parse_road(const pugi::xml_node& rn);
+  void check_declared_length(const pugi::xml_node& n, const std::string& path, const odr::Road& road);
   void parse_plan_view(const pugi::xml_node& pv, const std::string& path, odr::Road& road);
   void parse_lanes(const pugi::xml_node& lanes, const std::string& path, odr::Road& road);
   bool parse_lane(const pugi::xml_node& ln, const std::string& path, double sec_s, odr::Lane& lane);
@@ -383,6 +384,7 @@ void Parser::parse_road(const pugi::xml_node& rn) {
   const pugi::xml_node pv = rn.child("planView");
   if (!pv) error(rn, path, "road has no <planView>");
   else parse_plan_view(pv, path + "/planView", road);
+  if (length && *length > 0.0) check_declared_length(rn, path, road);
   if (const pugi::xml_node e = rn.child("elevationProfile"); e && e.first_child())
     ignored(e, path + "/elevationProfile", "<elevationProfile>");
   if (const pugi::xml_node e = rn.child("lateralProfile"); e && e.first_child())
@@ -394,6 +396,20 @@ void Parser::parse_road(const pugi::xml_node& rn) {
   if (const pugi::xml_node s = rn.child("signals")) parse_signals(s, path + "/signals", road);
   road_nodes_[road.id] = rn;
   map_.roads.emplace(road.id, std::move(road));
+}
+
+// The declared road length must agree with the plan view it summarises: everything along the road (lane
+// sections, sampling, lookups) is bounded by it, so a wrong length (1e9 m over 304 m of geometry) must not
+// reach them. Tolerance: 1 m or 1 % (maps round lengths; CARLA's differ by centimetres).
+void Parser::check_declared_length(const pugi::xml_node& n, const std::string& path, const odr::Road& road) {
+  if (road.plan_view.geometries.empty()) return;
+  double sum = 0.0;
+  for (const auto& g : road.plan_view.geometries) sum += g.length_m;
+  if (std::abs(road.length_m - sum) <= std::max(1.0, 0.01 * sum)) return;
+  std::ostringstream msg;
+  msg << "attribute 'length' (" << road.length_m << " m) disagrees with the sum of its <planView> geometry lengths ("
+      << sum << " m)";
+  error(n, path, msg.str());
 }
 
 void Parser::parse_plan_view(const pugi::xml_node& pv, const std::string& path, odr::Road& road) {

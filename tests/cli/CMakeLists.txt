@@ -7,6 +7,7 @@ set(CF_CLI_TEST_SOURCES
   test_cmd_audit.cpp
   test_cmd_eval.cpp
   test_cmd_render.cpp
+  test_writer_crash.cpp
 )
 add_executable(test_cli ${CF_CLI_TEST_SOURCES})
 target_link_libraries(test_cli PRIVATE cf_test_support nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@ add_executable(test_export
   test_ustar.cpp
   test_exporter.cpp
   test_shards.cpp
+  test_shards_corruption.cpp
   test_preprocess.cpp
 )
 target_link_libraries(test_export PRIVATE cf::export cf_test_support nlohmann_json::nlohmann_json

@@ -434,6 +434,47 @@ TEST(OpenDriveErrors, DanglingLaneLink) {
   EXPECT_EQ(r.diagnostics()[0].field, "/OpenDRIVE/road[@id='7']/lanes/laneSection[0]/right/lane[@id='-1']/link/successor");
 }
 
+TEST(OpenDriveErrors, DeclaredRoadLengthMustMatchItsGeometries) {
+  const std::string geom = "      <geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"10\"><line/></geometry>\n";
+  for (const char* len : {"1e9", "12", "8.5"}) {
+    std::string xml = std::string(kRoadHead) + geom + kRoadTail;
+    xml.replace(xml.find("length=\"10\" junction"), 11, std::string("length=\"") + len + "\"");
+    auto r = cf::io::read_opendrive_string(xml, "len.xodr", OpenDriveOptions{});
+    ASSERT_FALSE(r.ok()) << len;
+    ASSERT_FALSE(r.diagnostics().empty());
+    const auto& d = r.diagnostics()[0];
+    EXPECT_EQ(d.file, "len.xodr");
+    EXPECT_EQ(d.line, 2);  // the <road> element carrying the attribute
+    EXPECT_EQ(d.field, "/OpenDRIVE/road[@id='7']");
+    EXPECT_NE(d.message.find("disagrees with the sum of its <planView> geometry lengths (10 m)"), std::string::npos)
+        << d.message;
+  }
+  // Within 1 m (maps round their lengths) it is accepted as declared.
+  std::string xml = std::string(kRoadHead) + geom + kRoadTail;
+  xml.replace(xml.find("length=\"10\" junction"), 11, "length=\"10.4\"");
+  const auto near = cf::io::read_opendrive_string(xml, "len.xodr", OpenDriveOptions{});
+  for (const auto& d : near.diagnostics()) EXPECT_EQ(d.message.find("disagrees"), std::string::npos) << d.message;
+}
+
+TEST(OpenDriveErrors, MutatedEsminiRoadLengthIsAnErrorNotAMinutesLongRun) {
+  std::ifstream in(kEsmini + "fabriksgatan.xodr");
+  if (!in) GTEST_SKIP() << "esmini maps not present";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const auto road = xml.find("<road ");
+  ASSERT_NE(road, std::string::npos);
+  const auto k = xml.find(" length=\"", road);
+  const auto end = xml.find('"', k + 9);
+  xml.replace(k + 9, end - k - 9, "1e9");
+  auto r = cf::io::read_opendrive_string(xml, "fabriksgatan.xodr", OpenDriveOptions{});
+  ASSERT_FALSE(r.ok());
+  bool found = false;
+  for (const auto& d : r.diagnostics())
+    found = found || (d.message.find("attribute 'length' (1e+09 m) disagrees") != std::string::npos && d.line > 0);
+  EXPECT_TRUE(found) << cf::format_diagnostic(r.diagnostics()[0]);
+}
+
 // ---------------------------------------------------------------------------------------------------------
 // esmini sample maps (counts verified by reading the XML: see the comments).
 

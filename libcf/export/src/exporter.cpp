@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "cf/base/atomic_file.hpp"
+#include "cf/base/output_lock.hpp"
 #include "cf/export/preprocess.hpp"
 #include "cf/export/sha256.hpp"
 #include "cf/export/shards.hpp"
@@ -110,6 +111,16 @@ bool valid_name(const std::string& n) {
   });
 }
 
+// A top-level data file or manifest of the shard whose files start with `base` ("<name>-<iiiii>").
+bool is_shard_file(const std::string& base, const std::string& file) {
+  if (file == base + ".jsonl" || file == base + ".json" || file == base + ".manifest.json") return true;
+  if (file.size() <= base.size() + 5 || file.compare(0, base.size() + 1, base + "-") != 0 ||
+      file.compare(file.size() - 4, 4, ".tar") != 0)
+    return false;
+  const std::string part = file.substr(base.size() + 1, file.size() - base.size() - 5);
+  return part.size() >= 3 && std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 bool safe_relative(const std::string& p) {
   if (p.empty() || p.front() == '/') return false;
   std::stringstream ss(p);
@@ -182,6 +193,16 @@ struct Exporter::Impl {
   std::int64_t lines_read = 0, lines_other = 0;
   bool finished = false;
   std::map<int, ShardManifest> old_manifests_;  // previous manifests of pending shards
+  std::vector<std::unique_ptr<OutputLock>> locks;  // one per selected shard, held until destruction
+
+  // Takes shard i's lock ("<name>-<iiiii>.lock") and removes the temporaries dead writers of its files left.
+  void claim_shard(int i) {
+    const std::string b = shard_base(i);
+    locks.push_back(std::make_unique<OutputLock>(abs(b + ".lock"), "shard " + std::to_string(i) + " of \"" +
+                                                                      opt.name + "\" in " + opt.out_dir));
+    remove_stale_temporaries(opt.out_dir, [&](const std::string& t) { return is_shard_file(b, t); });
+    remove_stale_temporaries(abs(b), [](const std::string&) { return true; }, true);  // InternVL tiles
+  }
 
   std::string shard_base(int i) const { return opt.name + "-" + shard_number(i); }
   std::string abs(const std::string& rel) const { return (fs::path(opt.out_dir) / rel).string(); }
@@ -648,6 +669,11 @@ Result<std::unique_ptr<Exporter>> Exporter::create(ExportOptions options) {
     selected.push_back(*o.shards.index);
   else
     for (int i = 0; i < o.shards.num_shards; ++i) selected.push_back(i);
+  try {
+    for (int i : selected) impl->claim_shard(i);
+  } catch (const OutputError& e) {
+    return R::failure(make_error(o.out_dir, 0, "", e.what()));
+  }
   for (int i : selected) {
     const std::string mp = manifest_path(o.out_dir, o.name, i);
     std::optional<ShardManifest> old;

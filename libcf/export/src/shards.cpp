@@ -6,10 +6,14 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "cf/base/atomic_file.hpp"
+#include "cf/base/output_lock.hpp"
 #include "cf/export/sha256.hpp"
 #include "json_util.hpp"
 
@@ -21,10 +25,40 @@ std::string manifest_path(const std::string& dir, const std::string& name, int i
   return (fs::path(dir) / (name + "-" + shard_number(index) + ".manifest.json")).string();
 }
 
+namespace {
+
+// Sealed JSON (manifest version 2): the text ends with `"self_sha256": "<64 hex>"\n}\n`, the SHA-256 of the
+// whole text with those 64 digits written as '0'. Every changed, added or removed byte breaks the seal.
+constexpr std::string_view kSealKey = "\"self_sha256\": \"";
+constexpr std::string_view kSealEnd = "\"\n}\n";
+constexpr std::size_t kSealHex = 64;
+
+std::string sealed_json(OJson j) {
+  j["self_sha256"] = std::string(kSealHex, '0');
+  std::string t = j.dump(1) + "\n";
+  t.replace(t.size() - kSealEnd.size() - kSealHex, kSealHex, sha256_hex(t));
+  return t;
+}
+
+}  // namespace
+
+std::optional<std::string> seal_problem(const std::string& text) {
+  const std::size_t need = kSealKey.size() + kSealHex + kSealEnd.size();
+  if (text.size() < need || text.compare(text.size() - kSealEnd.size(), kSealEnd.size(), kSealEnd) != 0 ||
+      text.compare(text.size() - need, kSealKey.size(), kSealKey) != 0)
+    return std::string("truncated or damaged: it does not end with its \"self_sha256\" seal");
+  const std::size_t at = text.size() - kSealEnd.size() - kSealHex;
+  std::string zeroed = text;
+  zeroed.replace(at, kSealHex, kSealHex, '0');
+  if (sha256_hex(zeroed) != text.substr(at, kSealHex))
+    return std::string("damaged: its contents do not match its \"self_sha256\" seal");
+  return std::nullopt;
+}
+
 std::string manifest_json(const ShardManifest& m) {
   OJson j;
   j["format"] = "cfgen.export.shard";
-  j["version"] = 1;
+  j["version"] = 2;
   j["name"] = m.name;
   j["export_format"] = std::string(format_name(m.format));
   j["shard_index"] = m.shard_index;
@@ -39,7 +73,7 @@ std::string manifest_json(const ShardManifest& m) {
   j["files"] = OJson::array();
   for (const auto& f : m.files)
     j["files"].push_back(OJson{{"path", f.path}, {"bytes", f.bytes}, {"sha256", f.sha256}, {"kind", f.kind}, {"records", f.records}});
-  return j.dump(1) + "\n";
+  return sealed_json(std::move(j));
 }
 
 namespace {
@@ -109,8 +143,12 @@ Result<ShardManifest> read_manifest(const std::string& path) {
   ShardManifest m;
   if (r.str(j, "format", "") != "cfgen.export.shard" && r.errors.empty())
     r.errors.push_back(detail::make_error(path, 0, "/format", "expected \"cfgen.export.shard\""));
-  if (r.num(j, "version", "") != 1 && r.errors.empty())
-    r.errors.push_back(detail::make_error(path, 0, "/version", "unsupported version (expected 1)"));
+  const std::int64_t version = r.num(j, "version", "");
+  if (version != 1 && version != 2 && r.errors.empty())
+    r.errors.push_back(detail::make_error(path, 0, "/version", "unsupported version (expected 1 or 2)"));
+  // Version 2 is sealed; a version-1 manifest (unsealed, older cfgen) is read as it is unless it has a seal.
+  if (r.errors.empty() && (version != 1 || j.contains("self_sha256")))
+    if (auto p = seal_problem(text)) return Result<ShardManifest>::failure(detail::make_error(path, 0, "", *p));
   m.name = r.str(j, "name", "");
   const std::string fmt = r.str(j, "export_format", "");
   if (auto f = parse_format(fmt)) {
@@ -221,6 +259,40 @@ std::string layout_key(const ShardManifest& m) {
 
 }  // namespace
 
+namespace {
+
+// Problems of "<name>.dataset.json" (written by merge; absent before the first merge): its seal, and whether the
+// shard manifests it lists are the ones in the directory now.
+std::string dataset_manifest_problem(const std::string& dir, const std::string& name, const DatasetStatus& st) {
+  const std::string path = (fs::path(dir) / (name + ".dataset.json")).string();
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return {};
+  std::string text;
+  if (!read_text(path, text)) return path + ": cannot read file";
+  if (auto p = seal_problem(text)) return path + ": " + *p;
+  OJson ds;
+  try {
+    ds = OJson::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    return path + ": invalid JSON: " + e.what();
+  }
+  if (!ds.contains("shards") || !ds["shards"].is_array()) return path + ": /shards missing";
+  if (static_cast<int>(ds["shards"].size()) != st.num_shards)
+    return path + ": lists " + std::to_string(ds["shards"].size()) + " shard(s), the directory has " +
+           std::to_string(st.num_shards) + "; rerun cfgen shards merge";
+  for (const auto& e : ds["shards"]) {
+    if (!e.is_object() || !e.contains("manifest") || !e["manifest"].is_string() || !e.contains("manifest_sha256"))
+      return path + ": malformed /shards entry";
+    std::string m;
+    if (!read_text((fs::path(dir) / e["manifest"].get<std::string>()).string(), m) || sha256_hex(m) != e["manifest_sha256"])
+      return path + ": shard manifest " + e["manifest"].get<std::string>() +
+             " changed since the merge; rerun cfgen shards merge";
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<DatasetStatus> verify_dataset(const std::string& dir, const std::string& name_in) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec))
@@ -306,6 +378,7 @@ Result<DatasetStatus> verify_dataset(const std::string& dir, const std::string& 
     }
     st.shards.push_back(s);
   }
+  st.dataset_manifest_problem = dataset_manifest_problem(dir, name, st);
   return st;
 }
 
@@ -350,6 +423,19 @@ Result<MergeSummary> merge_dataset(const std::string& dir, const MergeOptions& o
   MergeSummary out;
   out.status = std::move(vs).value();
   const DatasetStatus& st = out.status;
+  // One merger per dataset: "<name>.lock"; stale temporaries of the merged files of dead mergers go.
+  std::unique_ptr<OutputLock> lock;
+  try {
+    lock = std::make_unique<OutputLock>((fs::path(dir) / (st.name + ".lock")).string(),
+                                        "the merged files of \"" + st.name + "\" in " + dir);
+  } catch (const OutputError& e) {
+    return Result<MergeSummary>::failure(detail::make_error(dir, 0, "", e.what()));
+  }
+  remove_stale_temporaries(dir, [&](const std::string& t) {
+    for (const char* ext : {".jsonl", ".llava.json", ".meta.json", ".wids.json", ".dataset.json"})
+      if (t == st.name + ext) return true;
+    return false;
+  });
   if (!st.ok()) {
     std::vector<Diagnostic> errors;
     for (const auto& s : st.shards)
@@ -379,7 +465,7 @@ Result<MergeSummary> merge_dataset(const std::string& dir, const MergeOptions& o
 
   OJson ds;
   ds["format"] = "cfgen.export.dataset";
-  ds["version"] = 1;
+  ds["version"] = 2;
   ds["name"] = st.name;
   ds["export_format"] = std::string(format_name(st.format));
   ds["num_shards"] = st.num_shards;
@@ -455,7 +541,7 @@ Result<MergeSummary> merge_dataset(const std::string& dir, const MergeOptions& o
     f.commit();
     out.written.push_back(st.name + ".llava.json");
   }
-  write_file_atomic(base + ".dataset.json", ds.dump(1) + "\n");
+  write_file_atomic(base + ".dataset.json", sealed_json(std::move(ds)));
   out.written.push_back(st.name + ".dataset.json");
   return out;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // Atomic file output: write to a temporary file beside the target, fsync, then rename over the target.
-// A crash or an error leaves either the old file or nothing, never a partial one.
+// A crash or an error leaves either the old file or nothing, never a partial one. The temporary of a writer
+// that was killed (kill -9, SIGXFSZ) stays behind as `<target>.tmp.<pid>`; no reader opens such names, and
+// the next writer of the same target removes it while holding the target's OutputLock (output_lock.hpp).
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -15,13 +17,22 @@
 
 namespace cf {
 
+/// An output-side failure (cannot create, write, sync or rename; output locked by another process). The
+/// message names the target; the CLI prints it as an error and exits 1.
+struct OutputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The suffix every AtomicFile temporary carries after its target's name.
+inline std::string temporary_suffix(long pid) { return ".tmp." + std::to_string(pid); }
+
 class AtomicFile {
  public:
-  /// Opens `<target>.tmp.<pid>` for writing. Throws std::runtime_error naming the path on failure.
+  /// Opens `<target>.tmp.<pid>` for writing. Throws OutputError naming the path on failure.
   explicit AtomicFile(std::string target) : target_(std::move(target)) {
-    tmp_ = target_ + ".tmp." + std::to_string(::getpid());
+    tmp_ = target_ + temporary_suffix(::getpid());
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot create " + tmp_ + ": " + std::strerror(errno));
+    if (fd_ < 0) throw OutputError("cannot create " + tmp_ + ": " + std::strerror(errno));
   }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
@@ -78,9 +89,10 @@ class AtomicFile {
     }
   }
   [[noreturn]] void fail(const std::string& what) {
-    const std::string msg = what + " " + tmp_ + ": " + std::strerror(errno);
+    const std::string msg = "cannot write " + target_ + " (" + what + " of " + tmp_ + " failed: " +
+                            std::strerror(errno) + "); the temporary was removed, " + target_ + " is unchanged";
     abort();
-    throw std::runtime_error(msg);
+    throw OutputError(msg);
   }
   std::string target_, tmp_, buffer_;
   int fd_ = -1;

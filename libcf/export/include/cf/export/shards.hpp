@@ -41,6 +41,9 @@ struct ShardManifest {
   std::vector<ManifestFile> files;               ///< data files in canonical order
 };
 
+/// Why `text` is not an intact sealed JSON file (manifest version 2: ends with a "self_sha256" over the whole
+/// text), nullopt when intact.
+std::optional<std::string> seal_problem(const std::string& text);
 /// "<dir>/<name>-<iiiii>.manifest.json".
 std::string manifest_path(const std::string& dir, const std::string& name, int index);
 /// The manifest as JSON text (fixed key order, trailing newline).
@@ -64,6 +67,9 @@ struct DatasetStatus {
   int num_shards = 0;
   std::vector<ShardStatus> shards;   ///< one per index 0..num_shards-1
   std::vector<ShardManifest> manifests;  ///< of the ok shards, by index
+  /// Why "<name>.dataset.json" (merge's output) is not valid for these shards; empty when valid or absent.
+  /// Not part of ok(): merge rewrites it.
+  std::string dataset_manifest_problem;
   /// Indices not ok (ascending); print with array_ranges() for `sbatch --array=`.
   std::vector<int> bad_indices() const;
   bool ok() const { return bad_indices().empty(); }

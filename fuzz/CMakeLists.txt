@@ -1,0 +1,15 @@
+# libFuzzer harnesses (docs/reliability.md). Configure with clang and CF_BUILD_FUZZERS=ON; scripts/fuzz.sh
+# does that in build-fuzz/ with -fsanitize=fuzzer-no-link,address,undefined on every cfgen library.
+set(CF_FUZZ_IO fuzz_scene_json fuzz_trajectory_json fuzz_opendrive fuzz_bench2drive_frame)
+set(CF_FUZZ_CORE fuzz_thresholds_json fuzz_tuple_jsonl)
+foreach(h ${CF_FUZZ_IO} ${CF_FUZZ_CORE})
+  add_executable(${h} ${h}.cpp)
+  target_compile_options(${h} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${h} PRIVATE -fsanitize=fuzzer)
+endforeach()
+foreach(h ${CF_FUZZ_IO})
+  target_link_libraries(${h} PRIVATE cf::io)
+endforeach()
+target_link_libraries(fuzz_thresholds_json PRIVATE cf::rules)
+target_link_libraries(fuzz_tuple_jsonl PRIVATE cf::core)
+add_custom_target(fuzzers DEPENDS ${CF_FUZZ_IO} ${CF_FUZZ_CORE})
