@@ -707,7 +707,11 @@ void Parser::parse_junction(const pugi::xml_node& jn) {
 
 void Parser::resolve_links() {
   auto section_for = [](const odr::Road& r, ContactPoint cp) { return cp == ContactPoint::kStart ? 0 : r.sections.size() - 1; };
-  for (const auto& [rid, road] : map_.roads) {
+  for (const auto& entry : map_.roads) {
+    // Named references, not a structured binding: lambdas below capture them (clang < 16 cannot capture
+    // structured bindings, and the fuzz build uses Debian's clang 14).
+    const std::string& rid = entry.first;
+    const odr::Road& road = entry.second;
     const std::string rpath = attr_path("/OpenDRIVE", "road", rid);
     const pugi::xml_node rnode = road_nodes_.at(rid);
     for (const auto* link : {&road.predecessor, &road.successor}) {
