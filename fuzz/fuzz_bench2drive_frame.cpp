@@ -20,7 +20,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::fclose(f);
     }
     const auto r = cf::io::read_bench2drive_frame_file(path, 0);
-    cf::fuzz::check_contract(r.ok(), r.diagnostics(), path);
+    cf::fuzz::check_contract(r.ok(), r.diagnostics(), path, /*container_errors=*/true);
     return 0;
   }
   const auto r = cf::io::parse_bench2drive_frame(bytes, "fuzz.json", 0);

@@ -17,13 +17,17 @@ inline void contract_violation(const char* what, const cf::Diagnostic* d) {
   std::abort();
 }
 
-/// `ok` is the reader's verdict, `diags` its diagnostics, `file` the name it was given.
-inline void check_contract(bool ok, const std::vector<cf::Diagnostic>& diags, const std::string& file) {
+/// `ok` is the reader's verdict, `diags` its diagnostics, `file` the name it was given. `container_errors`:
+/// a compressed container (gzip) that cannot be decoded has no line or pointer; its error names the file
+/// only (with the byte position in the message).
+inline void check_contract(bool ok, const std::vector<cf::Diagnostic>& diags, const std::string& file,
+                           bool container_errors = false) {
   if (!ok && !cf::has_errors(diags)) contract_violation("failure without an error diagnostic", nullptr);
   for (const auto& d : diags) {
     if (d.severity != cf::Severity::kError) continue;
     if (d.file != file) contract_violation("error does not name the input file", &d);
-    if (d.line <= 0 && d.field.empty()) contract_violation("error without a line or a pointer", &d);
+    if (d.line <= 0 && d.field.empty() && !container_errors)
+      contract_violation("error without a line or a pointer", &d);
     if (d.message.empty()) contract_violation("error without a message", &d);
   }
 }

@@ -297,8 +297,15 @@ cf::Result<OpenDriveMap> Parser::run() {
   }
   map_.file = file_;
   if (const pugi::xml_node h = root.child("header")) {
-    map_.rev_major = static_cast<int>(opt_double(h, "revMajor", "/OpenDRIVE/header", 1));
-    map_.rev_minor = static_cast<int>(opt_double(h, "revMinor", "/OpenDRIVE/header", 4));
+    // Range-checked before the cast (a fuzzed revMinor="655556e9" made the cast undefined).
+    auto revision = [&](const char* key, double fallback) {
+      const double v = opt_double(h, key, "/OpenDRIVE/header", fallback);
+      if (v >= 0.0 && v <= 1000.0 && v == std::floor(v)) return static_cast<int>(v);
+      error(h, "/OpenDRIVE/header", std::string("attribute '") + key + "' must be an integer in [0, 1000]");
+      return -1;
+    };
+    map_.rev_major = revision("revMajor", 1);
+    map_.rev_minor = revision("revMinor", 4);
     if (const pugi::xml_node g = h.child("geoReference")) map_.geo_reference = g.text().get();
     if (map_.rev_major != 1) error(h, "/OpenDRIVE/header", "unsupported OpenDRIVE revision " +
                                                               std::to_string(map_.rev_major) + "." +

@@ -456,6 +456,20 @@ TEST(OpenDriveErrors, DeclaredRoadLengthMustMatchItsGeometries) {
   for (const auto& d : near.diagnostics()) EXPECT_EQ(d.message.find("disagrees"), std::string::npos) << d.message;
 }
 
+TEST(OpenDriveErrors, HugeHeaderRevisionIsAnErrorNotUndefinedBehaviour) {
+  // Fuzzer finding (fuzz_opendrive, UBSan): revMinor beyond int was cast to int.
+  const std::string xml = "<OpenDRIVE>\n<header revMajor=\"1\" revMinor=\"6.55556e+14\"/>\n" +
+                          std::string(kRoadHead).substr(std::string("<OpenDRIVE>\n").size()) +
+                          "      <geometry s=\"0\" x=\"0\" y=\"0\" hdg=\"0\" length=\"10\"><line/></geometry>\n" +
+                          kRoadTail;
+  auto r = cf::io::read_opendrive_string(xml, "rev.xodr", OpenDriveOptions{});
+  ASSERT_FALSE(r.ok());
+  bool found = false;
+  for (const auto& d : r.diagnostics())
+    found = found || (d.message == "attribute 'revMinor' must be an integer in [0, 1000]" && d.line == 2);
+  EXPECT_TRUE(found) << cf::format_diagnostic(r.diagnostics()[0]);
+}
+
 TEST(OpenDriveErrors, MutatedEsminiRoadLengthIsAnErrorNotAMinutesLongRun) {
   std::ifstream in(kEsmini + "fabriksgatan.xodr");
   if (!in) GTEST_SKIP() << "esmini maps not present";
