@@ -225,6 +225,16 @@ Result<nlohmann::json> parse_python_json(std::string_view text, const std::strin
       for (auto p = msg.find(s); p != std::string::npos; p = msg.find(s)) msg.replace(p, s.size(), t);
     }
     return fail_at(to_original(reps, sanitized), "invalid JSON: " + msg);
+  } catch (const nlohmann::json::out_of_range& e) {
+    // A number beyond double (fuzz_bench2drive_frame finding: "11e9309993" escaped as an exception). The
+    // message names the token; its first occurrence in the text is the location.
+    const std::string msg = e.what();
+    const auto q = msg.find('\'');
+    const auto q2 = q == std::string::npos ? q : msg.find('\'', q + 1);
+    const std::string token = q2 == std::string::npos ? std::string() : msg.substr(q + 1, q2 - q - 1);
+    const std::size_t at = token.empty() ? std::string_view::npos : text.find(token);
+    return fail_at(at == std::string_view::npos ? 0 : at,
+                   "invalid JSON: number out of range" + (token.empty() ? std::string() : " '" + token + "'"));
   }
 }
 

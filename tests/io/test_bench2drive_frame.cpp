@@ -385,3 +385,14 @@ TEST(Bench2DriveGzip, TruncatedAndFakeGzipAreErrors) {
 }
 
 }  // namespace
+
+// Fuzzer finding (fuzz_bench2drive_frame): a number beyond double threw out of the reader.
+TEST(Bench2DriveSchema, NumberBeyondDoubleIsALocatedError) {
+  const std::string text = "{\n    \"x\": 11e9309993,\n    \"y\": 2\n}\n";
+  auto r = cf::io::parse_bench2drive_frame(text, "f.json", 0);
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.diagnostics().size(), 1u);
+  EXPECT_EQ(r.diagnostics()[0].file, "f.json");
+  EXPECT_EQ(r.diagnostics()[0].line, 2);
+  EXPECT_EQ(r.diagnostics()[0].message, "invalid JSON: number out of range '11e9309993'");
+}
