@@ -580,8 +580,11 @@ Result<Bench2DriveFrame> parse_bench2drive_frame(std::string_view text, const st
   const json& j = parsed.value();
   Checker ck(file);
   if (!j.is_object()) {
-    ck.error("", std::string("expected a JSON object at the top level, got ") + type_name(j));
-    return ck.errors();
+    // The root has the empty pointer: locate the value by its first character instead (fuzz finding).
+    Diagnostic d{Severity::kError, file, 0, 0, "", std::string("expected a JSON object at the top level, got ") + type_name(j)};
+    const auto first = text.find_first_not_of(" \t\r\n");
+    detail::line_column(text, first == std::string_view::npos ? 0 : first, d.line, d.column);
+    return Result<Bench2DriveFrame>::failure(std::move(d));
   }
   Bench2DriveFrame f;
   f.index = index;

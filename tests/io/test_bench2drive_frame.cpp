@@ -396,3 +396,13 @@ TEST(Bench2DriveSchema, NumberBeyondDoubleIsALocatedError) {
   EXPECT_EQ(r.diagnostics()[0].line, 2);
   EXPECT_EQ(r.diagnostics()[0].message, "invalid JSON: number out of range '11e9309993'");
 }
+
+// Fuzzer finding (fuzz_bench2drive_frame): the top-level type error had neither line nor pointer.
+TEST(Bench2DriveSchema, TopLevelNonObjectIsALocatedError) {
+  auto r = cf::io::parse_bench2drive_frame("\n  \"frame\"\n", "f.json", 0);
+  ASSERT_FALSE(r.ok());
+  ASSERT_EQ(r.diagnostics().size(), 1u);
+  EXPECT_EQ(r.diagnostics()[0].line, 2);
+  EXPECT_EQ(r.diagnostics()[0].column, 3);
+  EXPECT_EQ(r.diagnostics()[0].message, "expected a JSON object at the top level, got string");
+}
