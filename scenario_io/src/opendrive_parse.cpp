@@ -241,6 +241,7 @@ class Parser {
 
   // -- elements ---------------------------------------------------------------------------------------
   void parse_road(const pugi::xml_node& rn);
+  void check_declared_length(const pugi::xml_node& n, const std::string& path, const odr::Road& road);
   void parse_plan_view(const pugi::xml_node& pv, const std::string& path, odr::Road& road);
   void parse_lanes(const pugi::xml_node& lanes, const std::string& path, odr::Road& road);
   bool parse_lane(const pugi::xml_node& ln, const std::string& path, double sec_s, odr::Lane& lane);
@@ -296,8 +297,15 @@ cf::Result<OpenDriveMap> Parser::run() {
   }
   map_.file = file_;
   if (const pugi::xml_node h = root.child("header")) {
-    map_.rev_major = static_cast<int>(opt_double(h, "revMajor", "/OpenDRIVE/header", 1));
-    map_.rev_minor = static_cast<int>(opt_double(h, "revMinor", "/OpenDRIVE/header", 4));
+    // Range-checked before the cast (a fuzzed revMinor="655556e9" made the cast undefined).
+    auto revision = [&](const char* key, double fallback) {
+      const double v = opt_double(h, key, "/OpenDRIVE/header", fallback);
+      if (v >= 0.0 && v <= 1000.0 && v == std::floor(v)) return static_cast<int>(v);
+      error(h, "/OpenDRIVE/header", std::string("attribute '") + key + "' must be an integer in [0, 1000]");
+      return -1;
+    };
+    map_.rev_major = revision("revMajor", 1);
+    map_.rev_minor = revision("revMinor", 4);
     if (const pugi::xml_node g = h.child("geoReference")) map_.geo_reference = g.text().get();
     if (map_.rev_major != 1) error(h, "/OpenDRIVE/header", "unsupported OpenDRIVE revision " +
                                                               std::to_string(map_.rev_major) + "." +
@@ -383,6 +391,7 @@ void Parser::parse_road(const pugi::xml_node& rn) {
   const pugi::xml_node pv = rn.child("planView");
   if (!pv) error(rn, path, "road has no <planView>");
   else parse_plan_view(pv, path + "/planView", road);
+  if (length && *length > 0.0) check_declared_length(rn, path, road);
   if (const pugi::xml_node e = rn.child("elevationProfile"); e && e.first_child())
     ignored(e, path + "/elevationProfile", "<elevationProfile>");
   if (const pugi::xml_node e = rn.child("lateralProfile"); e && e.first_child())
@@ -394,6 +403,20 @@ void Parser::parse_road(const pugi::xml_node& rn) {
   if (const pugi::xml_node s = rn.child("signals")) parse_signals(s, path + "/signals", road);
   road_nodes_[road.id] = rn;
   map_.roads.emplace(road.id, std::move(road));
+}
+
+// The declared road length must agree with the plan view it summarises: everything along the road (lane
+// sections, sampling, lookups) is bounded by it, so a wrong length (1e9 m over 304 m of geometry) must not
+// reach them. Tolerance: 1 m or 1 % (maps round lengths; CARLA's differ by centimetres).
+void Parser::check_declared_length(const pugi::xml_node& n, const std::string& path, const odr::Road& road) {
+  if (road.plan_view.geometries.empty()) return;
+  double sum = 0.0;
+  for (const auto& g : road.plan_view.geometries) sum += g.length_m;
+  if (std::abs(road.length_m - sum) <= std::max(1.0, 0.01 * sum)) return;
+  std::ostringstream msg;
+  msg << "attribute 'length' (" << road.length_m << " m) disagrees with the sum of its <planView> geometry lengths ("
+      << sum << " m)";
+  error(n, path, msg.str());
 }
 
 void Parser::parse_plan_view(const pugi::xml_node& pv, const std::string& path, odr::Road& road) {
@@ -691,7 +714,11 @@ void Parser::parse_junction(const pugi::xml_node& jn) {
 
 void Parser::resolve_links() {
   auto section_for = [](const odr::Road& r, ContactPoint cp) { return cp == ContactPoint::kStart ? 0 : r.sections.size() - 1; };
-  for (const auto& [rid, road] : map_.roads) {
+  for (const auto& entry : map_.roads) {
+    // Named references, not a structured binding: lambdas below capture them (clang < 16 cannot capture
+    // structured bindings, and the fuzz build uses Debian's clang 14).
+    const std::string& rid = entry.first;
+    const odr::Road& road = entry.second;
     const std::string rpath = attr_path("/OpenDRIVE", "road", rid);
     const pugi::xml_node rnode = road_nodes_.at(rid);
     for (const auto* link : {&road.predecessor, &road.successor}) {
