@@ -73,7 +73,9 @@ int g_planner_differences = 0;
 double tolerance_for(const std::string& unit) {
   // Headings derived from coordinates near 4.3e6 m (ulp 9e-10 m) over metre-scale steps carry ~1e-9 rad of
   // rounding: angles get the length tolerance (1e-6 rad = 1e-6 m over 1 m).
-  if (unit == "m" || unit == "m/s" || unit == "rad") return 1e-6;
+  // Accelerations and the kinematics/comfort ratios are (second and third) differences of such coordinates over
+  // 0.5 s: the same 1e-6.
+  if (unit == "m" || unit == "m/s" || unit == "rad" || unit == "m/s^2" || unit == "ratio") return 1e-6;
   return 1e-9;  // s
 }
 

@@ -32,3 +32,13 @@ add_test(NAME label_quality_corpus
   COMMAND ${CF_QUALITY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_goal.py ${CF_LABEL_CORPUS_DIR}/quality.json
           ${CF_QUALITY_GOAL_FLAGGED_SCENES_PCT} ${CF_QUALITY_GOAL_UNSAFE_FALLBACKS_PCT})
 set_tests_properties(label_quality_corpus PROPERTIES FIXTURES_REQUIRED label_corpus LABELS quality-goal)
+
+# Regression bound (no label: runs in CI): the rates measured after the issue 16 label fixes (docs/label-quality.md,
+# 14.3 % of the scenes with a flagged expert counting the informative comfort.nuplan, 22.2 % unsafe fallbacks),
+# rounded up. Lower these as the remaining cases are fixed; the goal itself is label_quality_corpus above.
+set(CF_QUALITY_BOUND_FLAGGED_SCENES_PCT 15 CACHE STRING "label_quality_corpus_regression: experts flagged bound (%)")
+set(CF_QUALITY_BOUND_UNSAFE_FALLBACKS_PCT 23 CACHE STRING "label_quality_corpus_regression: unsafe fallbacks bound (%)")
+add_test(NAME label_quality_corpus_regression
+  COMMAND ${CF_QUALITY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_goal.py ${CF_LABEL_CORPUS_DIR}/quality.json
+          ${CF_QUALITY_BOUND_FLAGGED_SCENES_PCT} ${CF_QUALITY_BOUND_UNSAFE_FALLBACKS_PCT})
+set_tests_properties(label_quality_corpus_regression PROPERTIES FIXTURES_REQUIRED label_corpus)
