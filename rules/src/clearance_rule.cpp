@@ -118,7 +118,8 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
   return true;
 }
 
-/// The agent's box and speed at time t (linear interpolation between the dense states around t).
+/// The agent's box at time t (cf::geometry::interpolate_box between the dense states around t, the motion model
+/// of the swept test) and its speed there (linear between the dense speeds).
 struct AgentAt {
   cf::geometry::OrientedBox box;
   double speed_mps = 0.0;
@@ -127,12 +128,8 @@ AgentAt track_at(const cf::geometry::BoxTrack& tr, std::int64_t t_us, std::int64
   const std::size_t k = std::min(detail::track_index(t_us, substep_us), tr.boxes.size() - 1);
   const std::size_t k1 = std::min(k + 1, tr.boxes.size() - 1);
   const double u = k1 == k ? 0.0 : static_cast<double>(t_us - static_cast<std::int64_t>(k) * substep_us) / static_cast<double>(substep_us);
-  AgentAt a;
-  a.box = tr.boxes[k];
-  a.box.center = (1.0 - u) * tr.boxes[k].center + u * tr.boxes[k1].center;
-  a.box.yaw_rad = tr.boxes[k].yaw_rad + u * wrap_angle(tr.boxes[k1].yaw_rad - tr.boxes[k].yaw_rad);
-  a.speed_mps = (1.0 - u) * tr.velocity_mps[k].norm() + u * tr.velocity_mps[k1].norm();
-  return a;
+  return {cf::geometry::interpolate_box(tr.boxes[k], tr.boxes[k1], u),
+          (1.0 - u) * tr.velocity_mps[k].norm() + u * tr.velocity_mps[k1].norm()};
 }
 
 /// nuPlan's collision classes (nuplan-devkit, planning/metrics/utils/collision_utils.py): stopped ego, stopped
@@ -140,16 +137,9 @@ AgentAt track_at(const cf::geometry::BoxTrack& tr, std::int64_t t_us, std::int64
 /// otherwise lateral.
 std::string contact_type(const CheckContext& ctx, const cf::geometry::BoxTrack& other, std::int64_t t_us) {
   const double stopped = ctx.thresholds.reactive.stopped_speed_mps;
-  const auto& states = ctx.rollout.states;
-  cf::geometry::BoxTrack ego;
-  for (const auto& st : states) {
-    ego.boxes.push_back(st.box);
-    const auto [c, s] = cf::geometry::cos_sin(st.box.yaw_rad);
-    ego.velocity_mps.push_back(st.speed_mps * Eigen::Vector2d(c, s));
-  }
-  const AgentAt e = track_at(ego, t_us, ctx.rollout.substep_us);
+  const cf::geometry::RolloutState e = cf::geometry::state_at(ctx.rollout, t_us);
   const AgentAt a = track_at(other, t_us, ctx.rollout.substep_us);
-  if (e.speed_mps <= stopped) return "stopped_ego";
+  if (std::abs(e.speed_mps) <= stopped) return "stopped_ego";
   if (a.speed_mps <= stopped) return "stopped_track";
   const Eigen::Vector2d ex = e.box.axis_x();
   const Eigen::Vector2d ref = e.box.center - ctx.scene.ego.footprint.ref_to_center_m * ex;

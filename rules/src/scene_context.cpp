@@ -429,13 +429,8 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   if (!scene.ego.history.empty()) {
     const auto& cur = scene.ego.current();
     const auto& fp = scene.ego.footprint;
-    const auto [cy, sy] = cf::geometry::cos_sin(cur.pose.yaw_rad);
-    OrientedBox ego_box;
-    ego_box.center = cur.pose.position + fp.ref_to_center_m * Eigen::Vector2d(cy, sy);
-    ego_box.yaw_rad = cur.pose.yaw_rad;
-    ego_box.half_length_m = 0.5 * fp.length_m;
-    ego_box.half_width_m = 0.5 * fp.width_m;
-    c.followers_ = find_followers(c, ego_box, cur.speed_mps, t);
+    c.followers_ = find_followers(c, cf::geometry::footprint_box(cur.pose, fp.length_m, fp.width_m, fp.ref_to_center_m),
+                                  cur.speed_mps, t);
   }
 
   // Stop lines.
