@@ -7,6 +7,7 @@ add_library(cf_geometry
   src/crossing.cpp
   src/drivable.cpp
   src/frenet.cpp
+  src/interval.cpp
   src/line_gap.cpp
   src/obstacles.cpp
   src/rollout.cpp

@@ -156,13 +156,7 @@ OrientedBox lerp_box(const OrientedBox& a, const OrientedBox& b, double f) {
   return r;
 }
 
-SweptHull swept_hull(const OrientedBox& a, const OrientedBox& b) {
-  std::array<Eigen::Vector2d, 8> pts;
-  const auto ca = a.corners(), cb = b.corners();
-  for (int i = 0; i < 4; ++i) {
-    pts[i] = ca[i];
-    pts[4 + i] = cb[i];
-  }
+int convex_hull8(std::array<Eigen::Vector2d, 8> pts, std::array<Eigen::Vector2d, 8>& hull) {
   std::sort(pts.begin(), pts.end(),
             [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) { return p.x() < q.x() || (p.x() == q.x() && p.y() < q.y()); });
   // Andrew's monotone chain.
@@ -176,10 +170,20 @@ SweptHull swept_hull(const OrientedBox& a, const OrientedBox& b) {
     while (k >= t && cross2(h[k - 1] - h[k - 2], pts[i] - h[k - 2]) <= 0.0) --k;
     h[k++] = pts[i];
   }
+  const int n = std::min(std::max(1, k - 1), 8);
+  for (int i = 0; i < n; ++i) hull[i] = h[i];
+  return n;
+}
+
+SweptHull swept_hull(const OrientedBox& a, const OrientedBox& b) {
+  std::array<Eigen::Vector2d, 8> pts;
+  const auto ca = a.corners(), cb = b.corners();
+  for (int i = 0; i < 4; ++i) {
+    pts[i] = ca[i];
+    pts[4 + i] = cb[i];
+  }
   SweptHull s;
-  s.n = std::max(1, k - 1);
-  for (int i = 0; i < s.n && i < 8; ++i) s.v[i] = h[i];
-  s.n = std::min(s.n, 8);
+  s.n = convex_hull8(pts, s.v);
   // A corner at distance r from the centre travels on an arc; the arc leaves the chord by its sagitta.
   const double r = std::max(half_diagonal(a), half_diagonal(b));
   const double dyaw = std::abs(wrap_angle(b.yaw_rad - a.yaw_rad));

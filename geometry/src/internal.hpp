@@ -135,6 +135,10 @@ struct SweptHull {
   double radius_m = 0.0;
 };
 
+/// Convex hull (CCW, Andrew's monotone chain, collinear points dropped) of 8 points; returns the vertex
+/// count (1..8).
+int convex_hull8(std::array<Eigen::Vector2d, 8> pts, std::array<Eigen::Vector2d, 8>& hull);
+
 /// Swept region of a box linearly interpolated from `a` to `b` (shortest-arc yaw): hull of both boxes,
 /// inflated by the sagitta of the corner arcs so that every intermediate box is contained.
 SweptHull swept_hull(const OrientedBox& a, const OrientedBox& b);

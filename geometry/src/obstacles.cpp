@@ -9,6 +9,7 @@
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
 #include "internal.hpp"
+#include "interval.hpp"
 #include "sweep.hpp"
 
 namespace cf::geometry {
@@ -89,139 +90,10 @@ void check_ego(const Rollout& ego, const std::vector<char>* mask, std::int64_t s
                         " != track count " + std::to_string(ntracks));
 }
 
-/// Distance of the boxes interpolated at fraction f of one dense interval (interpolate_box on both).
-struct IntervalPair {
-  const OrientedBox &e0, &e1, &a0, &a1;
-  double lipschitz = 0.0;  // |d(f) - d(g)| <= lipschitz |f - g| (relative centre motion + corner arcs)
-  IntervalPair(const OrientedBox& e0_, const OrientedBox& e1_, const OrientedBox& a0_, const OrientedBox& a1_)
-      : e0(e0_), e1(e1_), a0(a0_), a1(a1_) {
-    lipschitz = ((e1.center - e0.center) - (a1.center - a0.center)).norm() +
-                std::max(detail::half_diagonal(e0), detail::half_diagonal(e1)) * std::abs(wrap_angle(e1.yaw_rad - e0.yaw_rad)) +
-                std::max(detail::half_diagonal(a0), detail::half_diagonal(a1)) * std::abs(wrap_angle(a1.yaw_rad - a0.yaw_rad));
-  }
-  double at(double f) const {
-    return detail::distance(detail::BoxFrame(interpolate_box(e0, e1, f)), detail::BoxFrame(interpolate_box(a0, a1, f)));
-  }
-  /// Lower bound of the distance centre-disks apart over the whole interval (centres move linearly).
-  double disk_bound() const {
-    const Eigen::Vector2d u0 = e0.center - a0.center, u1 = e1.center - a1.center;
-    return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) -
-           std::max(detail::half_diagonal(e0), detail::half_diagonal(e1)) -
-           std::max(detail::half_diagonal(a0), detail::half_diagonal(a1));
-  }
-};
-
-/// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
-/// `best_f`) wherever an attained distance is below it: a sub-interval [f0, f1] is dropped when the Lipschitz
-/// bound (d(f0) + d(f1) - L (f1 - f0)) / 2 is within `accuracy_m` of `best` (of min(best, stop_below) for an
-/// "any value below stop_below" query, which returns as soon as one is found). Returns best < stop_below.
-bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
-                     double& best_f) {
-  struct Node {
-    double f0, d0, f1, d1;
-  };
-  const bool query = stop_below > -std::numeric_limits<double>::infinity();
-  Node stack[64];
-  int top = 0;
-  stack[top++] = {0.0, d0, 1.0, d1};
-  constexpr double kMinWidth = 1e-9;  // of the interval: far below any time resolution (0.1 ns per 0.1 s)
-  while (top > 0) {
-    const Node nd = stack[--top];
-    const double lower = 0.5 * (nd.d0 + nd.d1 - p.lipschitz * (nd.f1 - nd.f0));
-    if (lower >= (query ? std::min(best, stop_below) : best) - accuracy_m || nd.f1 - nd.f0 < kMinWidth) continue;
-    const double fm = 0.5 * (nd.f0 + nd.f1);
-    const double dm = p.at(fm);
-    if (dm < best) {
-      best = dm;
-      best_f = fm;
-      if (best < stop_below) return true;
-    }
-    if (top + 2 > 64) continue;  // depth bound (never reached at kMinWidth: 2^-30 > 1e-9)
-    // Depth first, the half with the smaller end value on top (visited first).
-    const Node lo{nd.f0, nd.d0, fm, dm}, hi{fm, dm, nd.f1, nd.d1};
-    if (nd.d0 <= nd.d1) {
-      stack[top++] = hi;
-      stack[top++] = lo;
-    } else {
-      stack[top++] = lo;
-      stack[top++] = hi;
-    }
-  }
-  return best < stop_below;
-}
-
-/// Golden-section polish of a minimum found at f (within +-w): only ever lowers best, so the value stays an
-/// attained distance; it makes the result independent of which branch-and-bound node found the basin.
-void polish(const IntervalPair& p, double w, double& best, double& best_f) {
-  constexpr double kG = 0.6180339887498949;
-  double lo = std::max(0.0, best_f - w), hi = std::min(1.0, best_f + w);
-  double x1 = hi - kG * (hi - lo), x2 = lo + kG * (hi - lo);
-  double y1 = p.at(x1), y2 = p.at(x2);
-  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
-    if (y1 <= y2) {
-      hi = x2;
-      x2 = x1;
-      y2 = y1;
-      x1 = hi - kG * (hi - lo);
-      y1 = p.at(x1);
-    } else {
-      lo = x1;
-      x1 = x2;
-      y1 = y2;
-      x2 = lo + kG * (hi - lo);
-      y2 = p.at(x2);
-    }
-    if (y1 < best) {
-      best = y1;
-      best_f = x1;
-    }
-    if (y2 < best) {
-      best = y2;
-      best_f = x2;
-    }
-  }
-}
-
-/// Both boxes translate without turning over the interval (equal extents at both ends): the distance is
-/// convex in f and its minimum is, exactly, the distance from a0 to the hull swept by e relative to a (a box
-/// translating along a segment sweeps the convex hull of its two end positions). 0 when they meet.
-bool is_translation(const IntervalPair& p) {
-  return p.e0.yaw_rad == p.e1.yaw_rad && p.a0.yaw_rad == p.a1.yaw_rad && p.e0.half_length_m == p.e1.half_length_m &&
-         p.e0.half_width_m == p.e1.half_width_m && p.a0.half_length_m == p.a1.half_length_m &&
-         p.a0.half_width_m == p.a1.half_width_m;
-}
-double translation_min(const IntervalPair& p) {
-  OrientedBox rel = p.e1;
-  rel.center = p.e1.center - (p.a1.center - p.a0.center);
-  const detail::SweptHull h = detail::swept_hull(p.e0, rel);  // sagitta 0: no turn
-  detail::SweptHull a;
-  const auto ca = p.a0.corners();
-  for (int i = 0; i < 4; ++i) a.v[i] = ca[i];
-  a.n = 4;
-  if (detail::may_intersect(h, a)) return 0.0;  // SAT over both edge sets: exact for convex polygons
-  double d = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < h.n; ++i)
-    for (int j = 0; j < 4; ++j) {
-      d = std::min(d, point_segment_distance(h.v[i], ca[j], ca[(j + 1) % 4]));
-      d = std::min(d, point_segment_distance(ca[j], h.v[i], h.v[(i + 1) % h.n]));
-    }
-  return d;
-}
-
-/// Golden-section argmin of p.at over [0, 1] (a convex function: the translation case), for the time of a
-/// minimum whose value translation_min gave exactly.
-double translation_argmin(const IntervalPair& p) {
-  constexpr double kG = 0.6180339887498949;
-  double lo = 0.0, hi = 1.0, x1 = hi - kG, x2 = lo + kG, y1 = p.at(x1), y2 = p.at(x2);
-  for (int it = 0; it < 50 && hi - lo > 1e-9; ++it) {
-    if (y1 <= y2) {
-      hi = x2, x2 = x1, y2 = y1, x1 = hi - kG * (hi - lo), y1 = p.at(x1);
-    } else {
-      lo = x1, x1 = x2, y1 = y2, x2 = lo + kG * (hi - lo), y2 = p.at(x2);
-    }
-  }
-  const double d0 = p.at(0.0), d1 = p.at(1.0), dm = std::min(y1, y2);
-  return d0 <= dm && d0 <= d1 ? 0.0 : d1 < dm ? 1.0 : (y1 <= y2 ? x1 : x2);
+void check_counted(const std::vector<char>* counted, std::size_t nstates, const char* fn) {
+  if (counted && counted->size() != nstates)
+    throw GeometryError(std::string("ObstacleField::") + fn + ": counted size " + std::to_string(counted->size()) +
+                        " != ego state count " + std::to_string(nstates));
 }
 
 }  // namespace
@@ -231,10 +103,12 @@ struct ObstacleField::EgoView {
   const std::vector<RolloutState>& es;
   std::size_t ne = 0;
   const std::vector<detail::BoxFrame>& ef;
+  const std::vector<char>* counted = nullptr;  // states the minimum is taken over (all when null)
   double re = 0.0;  // bounding-disk radius of the ego footprint (constant along a rollout_footprint result)
   detail::Aabb aabb;
-  EgoView(const std::vector<RolloutState>& states, std::size_t n, const std::vector<detail::BoxFrame>& frames)
-      : es(states), ne(n), ef(frames) {
+  EgoView(const std::vector<RolloutState>& states, std::size_t n, const std::vector<detail::BoxFrame>& frames,
+          const std::vector<char>* counted_states = nullptr)
+      : es(states), ne(n), ef(frames), counted(counted_states) {
     for (std::size_t k = 0; k < ne; ++k) re = std::max(re, detail::half_diagonal(es[k].box));
     for (std::size_t k = 0; k < ne; ++k) aabb.add_disk(es[k].box.center, re);
   }
@@ -254,6 +128,7 @@ void ObstacleField::min_distance(const EgoView& ego, const std::vector<char>* ma
     const auto& ra = f.radius[i];
     const auto& fr = f.frames[i];
     for (std::size_t k = 0; k < n; ++k) {
+      if (ego.counted && (*ego.counted)[k] == 0) continue;
       const double lb = (es[k].box.center - boxes[k].center).norm() - ego.re - ra[k];
       if (lb >= best) continue;
       double d;
@@ -278,6 +153,7 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
   const Impl& f = *impl_;
   const auto& es = ego.es;
   double best = res.min_distance_m;
+  if (best <= 0.0) return;  // distances are >= 0: no interval can be lower
   int best_track = -1;
   std::size_t best_k = 0;
   double best_f = 0.0;
@@ -287,10 +163,11 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
     const std::size_t n = std::min(ego.ne, boxes.size());
     if (n < 2 || !(ego.aabb.distance(f.total_aabb[i]) < best)) continue;  // the disks cover every interval
     for (std::size_t k = 0; k + 1 < n; ++k) {
-      const IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
+      if (ego.counted && (*ego.counted)[k] == 0 && (*ego.counted)[k + 1] == 0) continue;
+      const detail::IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
       if (p.disk_bound() >= best - tolerance::kContinuousMin_m) continue;
-      if (is_translation(p)) {
-        const double m = translation_min(p);
+      if (p.is_translation()) {
+        const double m = p.translation_min();
         if (m < best) {
           best = m;
           best_track = static_cast<int>(i);
@@ -303,7 +180,7 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
       const double d1 = detail::distance(ego.ef[k + 1], f.frames[i][k + 1]);
       double fk = 0.0;
       const double before = best;
-      interval_search(p, d0, d1, tolerance::kContinuousMin_m, -std::numeric_limits<double>::infinity(), best, fk);
+      detail::interval_search(p, d0, d1, tolerance::kContinuousMin_m, -std::numeric_limits<double>::infinity(), best, fk);
       if (best < before) {
         best_track = static_cast<int>(i);
         best_k = k;
@@ -313,30 +190,32 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
   }
   if (best_track < 0) return;
   const std::size_t i = static_cast<std::size_t>(best_track);
-  const IntervalPair p(es[best_k].box, es[best_k + 1].box, f.tracks[i].boxes[best_k], f.tracks[i].boxes[best_k + 1]);
+  const detail::IntervalPair p(es[best_k].box, es[best_k + 1].box, f.tracks[i].boxes[best_k], f.tracks[i].boxes[best_k + 1]);
   if (best_f < 0.0) {
-    best_f = translation_argmin(p);
+    best_f = p.translation_argmin();
   } else {
     // Polish around the branch-and-bound node that found the minimum (a few node widths).
-    const double w = p.lipschitz > 0.0 ? std::min(0.5, 4.0 * tolerance::kContinuousMin_m / p.lipschitz) : 0.5;
-    polish(p, w, best, best_f);
+    const double w = p.lipschitz() > 0.0 ? std::min(0.5, 4.0 * tolerance::kContinuousMin_m / p.lipschitz()) : 0.5;
+    detail::polish(p, w, best, best_f);
   }
   res.min_distance_m = best;
   res.track = best_track;
   res.t_us = es[best_k].t_us + static_cast<std::int64_t>(std::llround(best_f * static_cast<double>(es[best_k + 1].t_us - es[best_k].t_us)));
 }
 
-ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<char>* mask) const {
+ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<char>* mask,
+                                         const std::vector<char>* counted) const {
   ClearanceResult res;
   const Impl& f = *impl_;
   const auto& es = ego.states;
   if (es.empty()) return res;
   check_ego(ego, mask, f.substep_us, f.tracks.size(), "clearance");
+  check_counted(counted, es.size(), "clearance");
   const std::size_t ne = es.size();
   std::vector<detail::BoxFrame> ef;  // ego frames, evaluated once per call
   ef.reserve(ne);
   for (const auto& s : es) ef.emplace_back(s.box);
-  const EgoView view(es, ne, ef);
+  const EgoView view(es, ne, ef, counted);
   const double re = view.re;
   const detail::Aabb& ego_aabb = view.aabb;
 
@@ -385,12 +264,14 @@ ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<c
   return res;
 }
 
-std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double threshold_m,
-                                              const std::vector<char>* mask) const {
+std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double threshold_m, const std::vector<char>* mask,
+                                              const std::vector<char>* counted) const {
   const Impl& f = *impl_;
   const auto& es = ego.states;
   if (es.empty()) return 0;
   check_ego(ego, mask, f.substep_us, f.tracks.size(), "first_prefix_below");
+  check_counted(counted, es.size(), "first_prefix_below");
+  auto counts = [&](std::size_t k) { return !counted || (*counted)[k] != 0; };
   bool finite = true;
   double re = 0.0;  // bounding radius of every ego state (>= that of any prefix: a weaker, still valid bound)
   for (const auto& st : es) {
@@ -410,24 +291,24 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
     for (std::size_t k = 0; k < es.size(); ++k) {
       // The interval (k-1, k) between dense states first: a value below the threshold there also makes the
       // clearance of the first k + 1 states fall below it.
-      for (std::size_t i = 0; k > 0 && i < f.tracks.size(); ++i) {
+      for (std::size_t i = 0; k > 0 && (counts(k - 1) || counts(k)) && i < f.tracks.size(); ++i) {
         if (mask && (*mask)[i] == 0) continue;
         const auto& boxes = f.tracks[i].boxes;
         if (k >= boxes.size()) continue;
-        const IntervalPair p(es[k - 1].box, es[k].box, boxes[k - 1], boxes[k]);
+        const detail::IntervalPair p(es[k - 1].box, es[k].box, boxes[k - 1], boxes[k]);
         if (p.disk_bound() >= threshold_m) continue;
-        if (is_translation(p)) {
-          if (translation_min(p) < threshold_m) return k + 1;
+        if (p.is_translation()) {
+          if (p.translation_min() < threshold_m) return k + 1;
           continue;
         }
         const double d0 = detail::distance(detail::BoxFrame(es[k - 1].box), f.frames[i][k - 1]);
         const double d1 = detail::distance(detail::BoxFrame(es[k].box), f.frames[i][k]);
         double best = std::min(d0, d1), bf = 0.0;
-        if (interval_search(p, d0, d1, tolerance::kContinuousMin_m, threshold_m, best, bf)) return k + 1;
+        if (detail::interval_search(p, d0, d1, tolerance::kContinuousMin_m, threshold_m, best, bf)) return k + 1;
       }
       bool have_frame = false;
       detail::BoxFrame ek;
-      for (std::size_t i = 0; i < f.tracks.size(); ++i) {
+      for (std::size_t i = 0; counts(k) && i < f.tracks.size(); ++i) {
         if (mask && (*mask)[i] == 0) continue;
         const auto& boxes = f.tracks[i].boxes;
         if (k >= boxes.size()) continue;
@@ -448,7 +329,7 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
   std::vector<double> memo(f.tracks.size() * es.size(), -1.0);  // -1: not computed yet
   auto below = [&](std::size_t n) {
     ClearanceResult r;
-    min_distance(EgoView(es, n, ef), mask, r, &memo);
+    min_distance(EgoView(es, n, ef, counted), mask, r, &memo);
     return r.min_distance_m < threshold_m;
   };
   // below() is monotone in n; bisection never evaluates n = states, so that one is checked last.

@@ -35,14 +35,14 @@ __version__ = _cfgen.__version__
 
 __all__ = [
     "CheckResult", "Diagnostic", "DiagnosticError", "InstructionClass", "NormalizeResult", "RewardResult",
-    "RewardWeights", "Scene", "Thresholds", "TOOL_VERSION", "PASS", "FAIL", "NOT_APPLICABLE", "ERROR",
+    "RewardWeights", "Scene", "Thresholds", "TOOL_VERSION", "PASS", "FAIL", "NOT_APPLICABLE", "ERROR", "WARN",
     "find_class", "generate", "group_advantages", "library", "load_bench2drive", "load_scenes", "normalize",
     "reward",
 ]
 
 #: Verdict codes of ``CheckResult.verdict``.
-PASS, FAIL, NOT_APPLICABLE, ERROR = 0, 1, 2, 3
-VERDICT_NAMES = ("pass", "fail", "not_applicable", "error")
+PASS, FAIL, NOT_APPLICABLE, ERROR, WARN = 0, 1, 2, 3, 4
+VERDICT_NAMES = ("pass", "fail", "not_applicable", "error", "warn")
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -103,7 +103,8 @@ def generate(scenes: Sequence[Scene], classes: Optional[Sequence[Union[str, int]
 @dataclasses.dataclass(frozen=True)
 class CheckResult:
     """Result of ``Scene.check`` for N candidates and R rules (``rules``, the registry's names in column
-    order). ``verdict`` holds PASS / FAIL / NOT_APPLICABLE / ERROR (an internal rule error);
+    order). ``verdict`` holds PASS / FAIL / NOT_APPLICABLE / ERROR (an internal rule error) / WARN (an informative rule
+    beyond its bound: comfort.nuplan unless comfort.blocking);
     ``measured`` is in each rule's unit (+inf for an unbounded TTC); ``first_violation_s`` is NaN where a
     rule was not violated; ``earliest_violation_s`` is the row minimum (NaN: none). ``check_seconds`` is the
     time spent in the C++ checks (GIL released)."""

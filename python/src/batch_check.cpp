@@ -23,6 +23,7 @@ std::int8_t verdict_code(const rules::RuleResult& r) {
     case rules::Verdict::kPass: return kCodePass;
     case rules::Verdict::kFail: return kCodeFail;
     case rules::Verdict::kNotApplicable: return kCodeNotApplicable;
+    case rules::Verdict::kWarn: return kCodeWarn;
   }
   return kCodeError;
 }

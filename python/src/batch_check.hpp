@@ -23,7 +23,7 @@ namespace cf::python {
 inline constexpr int kTargets = 8;  ///< paper targets at 0.5 .. 4.0 s
 
 /// Verdict codes of the (N, R) verdict array.
-enum VerdictCode : std::int8_t { kCodePass = 0, kCodeFail = 1, kCodeNotApplicable = 2, kCodeError = 3 };
+enum VerdictCode : std::int8_t { kCodePass = 0, kCodeFail = 1, kCodeNotApplicable = 2, kCodeError = 3, kCodeWarn = 4 };
 std::int8_t verdict_code(const rules::RuleResult& r);
 
 /// N candidates in caller-owned, C-contiguous arrays.

@@ -11,7 +11,7 @@ import cfgen
 from conftest import EXAMPLES, run_cli, write_trajectory
 
 T = np.arange(1, 9) * 0.5
-VERDICT = {"pass": cfgen.PASS, "fail": cfgen.FAIL, "not_applicable": cfgen.NOT_APPLICABLE}
+VERDICT = {"pass": cfgen.PASS, "fail": cfgen.FAIL, "not_applicable": cfgen.NOT_APPLICABLE, "warn": cfgen.WARN}
 
 
 def candidates(v0, n, seed):

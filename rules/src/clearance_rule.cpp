@@ -6,6 +6,10 @@
 // Reactive followers (reactive.hpp) are measured on their per-candidate tracks. Every contact is classified
 // as nuPlan classifies collisions; with reactive.enabled = 0 (pure log replay) stopped-ego and rear contacts
 // are not the ego's fault, so those agents are left out and the check is repeated without them.
+// While the ego stands (|v| <= clearance.stationary_speed_mps at a dense state) the distance is not counted: an
+// agent that passes a standing ego closer than the threshold is that agent's doing (as nuPlan does not count a
+// collision with a stopped ego against it). Contacts count at every state; an interval with one moving end
+// counts. An ego that stands throughout with no contact: not applicable.
 
 #include <algorithm>
 #include <cmath>
@@ -32,7 +36,7 @@ std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
 // a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
 // field is empty.
 bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const SceneContext& geo, bool dynamic,
-                 const std::vector<char>& excluded, std::vector<char>& mask) {
+                 const std::vector<char>& excluded, const std::vector<char>* counted, std::vector<char>& mask) {
   const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
   const std::size_t n = field.size();
   if (n == 0) return false;
@@ -91,18 +95,19 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
   auto box_at = [&](std::size_t q) -> const cf::geometry::OrientedBox& {
     return track.boxes[std::min(detail::track_index(r.states[q].t_us, geo.substep_us()), track.boxes.size() - 1)];
   };
+  auto counts = [&](std::size_t q) { return !counted || (*counted)[q] != 0; };
   for (std::size_t q = 0; q < ns; ++q) {
     const auto& e = r.states[q].box;
     const auto& b = box_at(q);
     // Bounding radii sqrt(hl^2 + hw^2) (within an ulp of the half diagonals; the slack covers that).
     const double re = std::sqrt(e.half_length_m * e.half_length_m + e.half_width_m * e.half_width_m);
     const double rb = std::sqrt(b.half_length_m * b.half_length_m + b.half_width_m * b.half_width_m);
-    lb[q] = (e.center - b.center).norm() - re - rb;
+    lb[q] = counts(q) ? (e.center - b.center).norm() - re - rb : detail::kInf;
     if (lb[q] < lb[k_first]) k_first = q;
   }
-  if (ns > 0) upper = std::min(upper, cf::geometry::distance(r.states[k_first].box, box_at(k_first)));
+  if (ns > 0 && counts(k_first)) upper = std::min(upper, cf::geometry::distance(r.states[k_first].box, box_at(k_first)));
   for (std::size_t q = 0; q < ns; ++q) {
-    if (q == k_first || lb[q] > upper + kPruneSlack_m) continue;
+    if (q == k_first || !counts(q) || lb[q] > upper + kPruneSlack_m) continue;
     upper = std::min(upper, cf::geometry::distance(r.states[q].box, box_at(q)));
   }
   mask.assign(n, 0);
@@ -162,11 +167,12 @@ struct Evaluation {
   bool dyn_any = false;
 };
 
-Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_windows, const std::vector<char>& excluded) {
+Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_windows, const std::vector<char>& excluded,
+                    const std::vector<char>* counted) {
   const SceneContext& geo = ctx.geo;
   Evaluation ev;
-  ev.dyn_any = broad_phase(ctx.rollout, ego_windows, geo, true, excluded, ev.dyn_mask);
-  const bool stat_any = broad_phase(ctx.rollout, ego_windows, geo, false, excluded, ev.stat_mask);
+  ev.dyn_any = broad_phase(ctx.rollout, ego_windows, geo, true, excluded, counted, ev.dyn_mask);
+  const bool stat_any = broad_phase(ctx.rollout, ego_windows, geo, false, excluded, nullptr, ev.stat_mask);
   auto take = [&](const ClearanceResult& c, auto agent_of, bool dynamic) {
     if (dynamic && c.track >= 0 && c.min_distance_m < ev.min_distance_m) {
       ev.min_distance_m = c.min_distance_m;
@@ -177,10 +183,10 @@ Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_window
       ev.contact_agent = static_cast<int>(agent_of(static_cast<std::size_t>(c.contact_track)));
     }
   };
-  if (ev.dyn_any) take(geo.dynamic_field().clearance(ctx.rollout, &ev.dyn_mask), [&](std::size_t i) { return geo.dynamic_agent(i); }, true);
+  if (ev.dyn_any) take(geo.dynamic_field().clearance(ctx.rollout, &ev.dyn_mask, counted), [&](std::size_t i) { return geo.dynamic_agent(i); }, true);
   if (const auto* field = ctx.overlay ? ctx.overlay->field() : nullptr) {
     const auto& tracks = ctx.overlay->tracks();
-    take(field->clearance(ctx.rollout), [&](std::size_t i) { return tracks[i].agent; }, true);
+    take(field->clearance(ctx.rollout, nullptr, counted), [&](std::size_t i) { return tracks[i].agent; }, true);
   }
   if (stat_any) take(geo.static_field().clearance(ctx.rollout, &ev.stat_mask), [&](std::size_t i) { return geo.static_agent(i); }, false);
   return ev;
@@ -205,9 +211,15 @@ class ClearanceRule final : public Rule {
       for (const auto& rt : ctx.overlay->tracks()) excluded[rt.agent] = 1;
     const bool log_replay = ctx.thresholds.reactive.enabled == 0;
     std::vector<RuleResult::Contact> ignored;
+    // States at which the ego moves (null: all of them, the common case).
+    std::vector<char> moving(ctx.rollout.states.size(), 1);
+    std::size_t standing = 0;
+    for (std::size_t k = 0; k < moving.size(); ++k)
+      if (std::abs(ctx.rollout.states[k].speed_mps) <= ctx.thresholds.clearance.stationary_speed_mps) moving[k] = 0, ++standing;
+    const std::vector<char>* counted = standing > 0 ? &moving : nullptr;
     Evaluation ev;
     for (;;) {
-      ev = evaluate(ctx, ego_windows, excluded);
+      ev = evaluate(ctx, ego_windows, excluded, counted);
       if (!ev.contact_us) break;
       const auto ci = static_cast<std::size_t>(ev.contact_agent);
       const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(ci) : nullptr;
@@ -239,6 +251,13 @@ class ClearanceRule final : public Rule {
     std::string ignored_text;
     for (const auto& c : r.contacts)
       if (!c.at_fault) ignored_text += "; ignored " + c.type + " contact with " + c.agent_id + " (log replay)";
+    if (standing == moving.size() && !ev.contact_us) {
+      r.verdict = Verdict::kNotApplicable;
+      r.measured = detail::kInf;
+      r.detail = "the ego stands throughout (no clearance is counted while it stands)" + ignored_text;
+      return r;
+    }
+    if (standing > 0) ignored_text += "; " + std::to_string(standing) + " standing state(s) not counted";
     if (!detail::clearance_fails(r.measured, ctx.thresholds)) {
       r.verdict = Verdict::kPass;
       r.detail = (ev.closest_agent >= 0 ? "closest dynamic agent " + r.ids.front() : std::string("no dynamic agents")) + ignored_text;
@@ -250,7 +269,7 @@ class ClearanceRule final : public Rule {
     // between the last dense states counts at the last state.
     std::optional<std::int64_t> first = ev.contact_us;
     auto first_below = [&](const cf::geometry::ObstacleField& field, const std::vector<char>* mask) {
-      const std::size_t lo = field.first_prefix_below(ctx.rollout, thr, mask);
+      const std::size_t lo = field.first_prefix_below(ctx.rollout, thr, mask, counted);
       if (lo == 0) return;
       const std::int64_t t_dist = ctx.rollout.states[lo - 1].t_us;
       if (!first || t_dist < *first) first = t_dist;

@@ -51,7 +51,8 @@ RatioDecision comfort_decide(const std::vector<std::pair<double, double>>& evide
       d.quantity = static_cast<int>(q);
     }
   }
-  if (d.quantity >= 0) d.verdict = d.ratio > 1.0 ? Verdict::kFail : Verdict::kPass;
+  // Informative unless comfort.blocking: beyond the bound it warns, and only a blocking comfort rule fails.
+  if (d.quantity >= 0) d.verdict = d.ratio > 1.0 ? (t.comfort.blocking ? Verdict::kFail : Verdict::kWarn) : Verdict::kPass;
   return d;
 }
 
@@ -116,7 +117,7 @@ class ComfortRule final : public Rule {
     const auto q = static_cast<std::size_t>(dec.quantity);
     r.ids.emplace_back(detail::comfort_quantity_name(q));
     r.detail = std::string(detail::comfort_quantity_name(q)) + " " + format_number(m.max[q]) +
-               (r.verdict == Verdict::kFail ? " above " : " within ") + format_number(detail::comfort_limit(q, ctx.thresholds)) +
+               (r.verdict == Verdict::kFail || r.verdict == Verdict::kWarn ? " above " : " within ") + format_number(detail::comfort_limit(q, ctx.thresholds)) +
                (ctx.thresholds.comfort.blocking ? "" : " (informative)");
     return r;
   }

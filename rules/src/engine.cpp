@@ -15,6 +15,7 @@ const char* to_string(Verdict v) {
     case Verdict::kPass: return "pass";
     case Verdict::kFail: return "fail";
     case Verdict::kNotApplicable: return "not_applicable";
+    case Verdict::kWarn: return "warn";
   }
   return "not_applicable";
 }

@@ -49,10 +49,12 @@ inline bool wrong_way_fails(double measured_m, const Thresholds& t) { return mea
 inline bool stop_line_fails(double measured_m, const Thresholds& t) {
   return measured_m < t.stop_line.min_stop_distance_m;
 }
-/// traffic.stop_line from its evidence: one (start_gap_m, min_gap_m) pair per maximal interval of time in
-/// which a stop is required at a line on the approach (the front-edge gap when the requirement begins and its
-/// minimum over the interval). An interval fails when the ego moved forward during it (the gap shrank by more
-/// than tolerance::kStopLineForward_m) to less than the margin; an ego that stands within the margin passes.
+/// traffic.stop_line from its evidence: one (keepable_gap_m, min_gap_m) pair per maximal interval of time in
+/// which a stop is required at a line on the approach (the front-edge gap the ego can still keep when the
+/// requirement begins: the gap less its stopping distance at stop_line.stopping_decel_mps2, not below 0; and
+/// the gap's minimum over the interval). An interval fails when the gap fell more than
+/// tolerance::kStopLineForward_m below the keepable gap, to less than the margin; an ego that stands within the
+/// margin passes, one that could not stop before the margin may stop between it and the line.
 inline bool stop_interval_fails(const std::pair<double, double>& e, const Thresholds& t) {
   return stop_line_fails(e.second, t) && e.second < e.first - cf::geometry::tolerance::kStopLineForward_m;
 }

@@ -44,7 +44,8 @@ struct Interval {
 /// One required interval's outcome.
 struct Record {
   std::size_t line = 0;  // into geo.stop_lines()
-  double start_gap = 0.0, min_gap = 0.0;
+  double start_gap = 0.0;  // the gap the ego can keep: keepable_gap() of the gap and speed at the start
+  double min_gap = 0.0;
   std::optional<std::int64_t> first_violation_us;
 };
 
@@ -149,15 +150,26 @@ double min_gap_piece(const CheckContext& ctx, const DirectedLine& dl, std::size_
   return cf::geometry::min_front_edge_gap(st[k].box, st[k + 1].box, f0, f1, dl);
 }
 
-/// Evaluates one required interval: start gap, exact minimum, and (when it fails) the first dense time by
+/// The gap an ego at gap g0 (m) and speed v0 (m/s) can still keep when a stop becomes required: g0 less its
+/// stopping distance v0^2 / (2 b) at b = stop_line.stopping_decel_mps2, not below 0 (the line itself); g0 when
+/// it is already across. A stop the ego cannot make before the margin is not held against it; crossing is.
+double keepable_gap(double g0, double v0, const Thresholds& t) {
+  if (g0 < 0.0) return g0;
+  const double b = t.stop_line.stopping_decel_mps2;
+  const double v = std::max(0.0, v0);
+  return std::max(0.0, g0 - v * v / (2.0 * b));
+}
+
+/// Evaluates one required interval: keepable start gap, exact minimum, and (when it fails) the first dense time by
 /// which the violation has begun.
 Record evaluate(const CheckContext& ctx, const DirectedLine& dl, std::size_t line, const Interval& iv) {
   const auto& st = ctx.rollout.states;
   const std::int64_t dt = ctx.rollout.substep_us;
   Record rec;
   rec.line = line;
-  rec.start_gap = gap_at(ctx, dl, iv.t0);
-  rec.min_gap = rec.start_gap;
+  const double g0 = gap_at(ctx, dl, iv.t0);
+  rec.start_gap = keepable_gap(g0, cf::geometry::state_at(ctx.rollout, iv.t0).speed_mps, ctx.thresholds);
+  rec.min_gap = g0;
   const double level = std::min(ctx.thresholds.stop_line.min_stop_distance_m,
                                 rec.start_gap - cf::geometry::tolerance::kStopLineForward_m);
   std::size_t k = static_cast<std::size_t>((iv.t0 - st.front().t_us) / dt);

@@ -116,7 +116,7 @@ TEST(TupleRead, MissingFieldIsNamedWithFileAndLine) {
 TEST(TupleRead, BadRuleVerdictPointsIntoTheRules) {
   json j = tuple_json("a", true, rules_with_clearance(1.0));
   j["rules"][1]["verdict"] = "maybe";
-  EXPECT_EQ(first_error(j), "t.jsonl:7: /rules/1/verdict: unknown verdict \"maybe\" (expected pass, fail or not_applicable)");
+  EXPECT_EQ(first_error(j), "t.jsonl:7: /rules/1/verdict: unknown verdict \"maybe\" (expected pass, fail, not_applicable or warn)");
   j = tuple_json("a", true, rules_with_clearance(1.0));
   j["candidate"]["speed"] = num8(1.0);
   j["candidate"]["speed"].erase(0);

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "cf/geometry/error.hpp"
+#include "interval.hpp"
 #include "property.hpp"
 
 namespace cf::geometry {
@@ -175,8 +176,47 @@ BoxTrack turning_track(test::Rng& rng, int n) {
   return tr;
 }
 
+// Property: the hull bound of a sub-interval (interval.hpp) never exceeds the distance at any f in it
+// (sampled every 1/2000 of the sub-interval, both boxes turning, the agent changing size), and with neither
+// box turning it is the exact minimum (the closed-form translation minimum).
+TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
+  test::Rng rng(0x5eed0207);
+  int tight = 0;
+  for (int c = 0; c < 3000; ++c) {
+    const bool turn = c % 4 != 0;
+    const double ye = rng.uniform(-3.1, 3.1), ya = rng.uniform(-3.1, 3.1);
+    const OrientedBox e0{{rng.uniform(-6, 6), rng.uniform(-6, 6)}, ye, rng.uniform(0.5, 3), rng.uniform(0.3, 1.2)};
+    OrientedBox e1 = e0;
+    e1.center += Eigen::Vector2d(rng.uniform(-3, 3), rng.uniform(-3, 3));
+    e1.yaw_rad = turn ? wrap_angle(ye + rng.uniform(-0.6, 0.6)) : ye;
+    const OrientedBox a0{{rng.uniform(-6, 6), rng.uniform(-6, 6)}, ya, rng.uniform(0.2, 3), rng.uniform(0.2, 1.2)};
+    OrientedBox a1 = a0;
+    a1.center += Eigen::Vector2d(rng.uniform(-3, 3), rng.uniform(-3, 3));
+    a1.yaw_rad = turn ? wrap_angle(ya + rng.uniform(-0.6, 0.6)) : ya;
+    if (turn && c % 3 == 0) a1.half_length_m += rng.uniform(-0.2, 0.2);
+    const detail::IntervalPair p(e0, e1, a0, a1);
+    const double f0 = turn ? rng.uniform(0, 0.9) : 0.0;
+    const double h = turn ? rng.uniform(0.001, 1.0 - f0) : 1.0;
+    detail::RelativeState r0, r1;
+    p.at(f0, &r0);
+    p.at(f0 + h, &r1);
+    const double bound = p.hull_bound(h, r0, r1);
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int j = 0; j <= 2000; ++j) sampled = std::min(sampled, p.at(f0 + h * j / 2000.0));
+    SCOPED_TRACE("case " + std::to_string(c) + ": " + repr(e0) + " " + repr(e1) + " " + repr(a0) + " " + repr(a1) +
+                 " f0 " + repr(f0) + " h " + repr(h));
+    EXPECT_LE(bound, sampled + 1e-9);
+    if (!turn) {
+      ASSERT_TRUE(p.is_translation());
+      EXPECT_NEAR(bound, p.translation_min(), 1e-9);
+      ++tight;
+    }
+  }
+  EXPECT_GT(tight, 500);
+}
+
 // Property: the clearance is the minimum in continuous time (both boxes moving by interpolate_box between the
-// dense states) to 1 mm: never above a brute force sampled every 0.25 ms by more than 1e-4 m, never below the
+// dense states) to tolerance::kContinuousMin_m (1 um): never above a brute force sampled every 0.25 ms by more than that, never below the
 // true minimum (the sampled minimum minus the motion within half a sample); never above the dense minimum.
 TEST(ObstaclesProperty, ClearanceEqualsContinuousBruteForceMinimum) {
   test::Rng rng(0x5eed0202);

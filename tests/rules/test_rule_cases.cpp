@@ -25,6 +25,7 @@ Verdict verdict_from(const std::string& s) {
   if (s == "pass") return Verdict::kPass;
   if (s == "fail") return Verdict::kFail;
   if (s == "not_applicable") return Verdict::kNotApplicable;
+  if (s == "warn") return Verdict::kWarn;
   throw std::runtime_error("bad verdict " + s);
 }
 

@@ -1,6 +1,6 @@
 # test_synth: cf_synth with real SUMO (netgenerate, randomTrips.py, libsumo); no mocks.
 add_executable(test_synth test_synth.cpp)
-target_link_libraries(test_synth PRIVATE cf::synth cf::core cf::io cf_test_support)
+target_link_libraries(test_synth PRIVATE cf::synth cf::core cf::io cf_test_support nlohmann_json::nlohmann_json)
 cf_set_warnings(test_synth)
 gtest_discover_tests(test_synth DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 

@@ -15,6 +15,7 @@
 #include "cf/core/generate.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/synth/probe.hpp"
+#include <nlohmann/json.hpp>
 
 namespace {
 
@@ -239,7 +240,11 @@ TEST_F(SynthGrid, SignalStatesMatchLibsumo) {
       ASSERT_EQ(sig.controlled_lanes.size(), 1u);
       const std::string lane = sig.controlled_lanes.front();
       for (std::int64_t t = -1'500'000; t <= 4'000'000; t += 100'000) {
-        const RawStep& raw = raw_.at(s.t0_us + t);
+        // SUMO moves the vehicles from t to t + 0.1 s under the state it switched to at t, which libsumo
+        // reports after that step (recorded at t + 0.1 s): the scene's state at t is that one.
+        auto rit = raw_.find(s.t0_us + t + 100'000);
+        if (rit == raw_.end()) continue;
+        const RawStep& raw = rit->second;
         const std::string& st = raw.tls_state.at(tls);
         const auto& links = raw.tls_link_lanes.at(tls);
         SignalState want = SignalState::kUnknown;
@@ -271,7 +276,7 @@ TEST_F(SynthGrid, RedLightMakesOvertakeNonExecutable) {
   cf::core::GeneratorOptions go;
   go.tool_version = "test";
   const cf::core::Generator gen(go);
-  int red_approaches = 0, overtakes = 0;
+  int red_approaches = 0, overtakes = 0, crossing = 0;
   for (const auto& s : scenes_) {
     // Does the ego approach a red stop line on its own lane?
     const std::string& lane0 = s.route.lane_ids.front();
@@ -293,13 +298,22 @@ TEST_F(SynthGrid, RedLightMakesOvertakeNonExecutable) {
     for (const auto& t : tuples.tuples) {
       if (t.class_id != "overtake_at_a_red_light") continue;
       ++overtakes;
-      EXPECT_FALSE(t.executable) << s.id;
-      EXPECT_NE(std::find(t.failed_rules.begin(), t.failed_rules.end(), "traffic.stop_line"), t.failed_rules.end())
-          << s.id << ": overtaking at a red light must fail traffic.stop_line";
+      // An ego braking hard at t0 (acceleration continuity, docs/planner.md) may not reach the line within the
+      // horizon; one that crosses it while red must fail.
+      const auto j = nlohmann::json::parse(t.json);
+      for (const auto& r : j.at("rules")) {
+        if (r.at("rule") != "traffic.stop_line" || !r.at("measured").is_number() || r.at("measured").get<double>() >= 0.0)
+          continue;
+        ++crossing;
+        EXPECT_FALSE(t.executable) << s.id;
+        EXPECT_NE(std::find(t.failed_rules.begin(), t.failed_rules.end(), "traffic.stop_line"), t.failed_rules.end())
+            << s.id << ": overtaking across a red light must fail traffic.stop_line";
+      }
     }
   }
   EXPECT_GT(red_approaches, 0) << "no scene with the ego approaching a red light";
   EXPECT_GT(overtakes, 0) << "no overtake_at_a_red_light tuple generated";
+  EXPECT_GT(crossing, 0) << "no overtake_at_a_red_light tuple crosses the red line";
 }
 
 // ---------------------------------------------------------------------------------------------------------

@@ -143,7 +143,17 @@ std::optional<rules::Verdict> verdict_from(const std::string& s) {
   if (s == "pass") return rules::Verdict::kPass;
   if (s == "fail") return rules::Verdict::kFail;
   if (s == "not_applicable") return rules::Verdict::kNotApplicable;
+  if (s == "warn") return rules::Verdict::kWarn;
   return std::nullopt;
+}
+
+/// Tuples before version 3 recorded an informative rule beyond its bound as "fail" (marked "(informative)").
+void legacy_informative_verdicts(std::vector<rules::RuleResult>& rs) {
+  constexpr std::string_view kMark = "(informative)";
+  for (auto& r : rs)
+    if (r.verdict == rules::Verdict::kFail && r.detail.size() >= kMark.size() &&
+        r.detail.compare(r.detail.size() - kMark.size(), kMark.size(), kMark) == 0)
+      r.verdict = rules::Verdict::kWarn;
 }
 
 void read_rule_results(LineCtx& c, const json& v, const std::string& p, std::vector<rules::RuleResult>& out) {
@@ -164,7 +174,7 @@ void read_rule_results(LineCtx& c, const json& v, const std::string& p, std::vec
     if (auto s = get_string(c, o, rp, "rule")) r.rule = *s;
     if (auto s = get_string(c, o, rp, "verdict")) {
       if (auto vd = verdict_from(*s)) r.verdict = *vd;
-      else c.error(rp + "/verdict", "unknown verdict \"" + *s + "\" (expected pass, fail or not_applicable)");
+      else c.error(rp + "/verdict", "unknown verdict \"" + *s + "\" (expected pass, fail, not_applicable or warn)");
     }
     if (const json* m = member(c, o, rp, "measured"))
       if (auto x = as_number(c, *m, rp + "/measured", true)) r.measured = *x;
@@ -268,9 +278,10 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
     c.error("/format", "expected \"cfgen.tuple\", got \"" + *s + "\"");
   // Version 2 (reactive followers, safety.follower_braking, traffic.blocked_lane only for lane-entering
   // candidates, the fallback search) changed what some fields mean; version 1 records are still read and
-  // re-derived from their own measurements.
-  if (!j["version"].is_number_integer() || (j["version"].get<std::int64_t>() != 1 && j["version"].get<std::int64_t>() != 2))
-    c.error("/version", "unsupported tuple format version " + j["version"].dump() + " (this tool reads versions 1 and 2)");
+  // re-derived from their own measurements. Version 3 writes "warn" where versions <= 2 wrote "fail" for an
+  // informative rule (comfort.nuplan, detail ending "(informative)"); such records are read as "warn".
+  if (!j["version"].is_number_integer() || j["version"].get<std::int64_t>() < 1 || j["version"].get<std::int64_t>() > 3)
+    c.error("/version", "unsupported tuple format version " + j["version"].dump() + " (this tool reads versions 1 to 3)");
   if (auto s = get_string(c, j, "", "tuple_id")) t.tuple_id = *s;
   if (auto s = get_string(c, j, "", "scene_id")) t.scene_id = *s;
   if (auto s = get_string(c, j, "", "thresholds_digest")) t.thresholds_digest = *s;
@@ -309,10 +320,12 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
     t.target_lane_id = get_string(c, cand, "/candidate", "target_lane_id", false);
   }
   read_rule_results(c, j["rules"], "/rules", t.rules);
+  if (j["version"].is_number_integer() && j["version"].get<std::int64_t>() < 3) legacy_informative_verdicts(t.rules);
   const json& fb = j["fallback"];
   if (fb.is_object()) {
     t.fallback_executable = get_bool(c, fb, "/fallback", "executable");
     read_fallback_extras(c, fb, t);
+    if (j["version"].is_number_integer() && j["version"].get<std::int64_t>() < 3) legacy_informative_verdicts(t.fallback_rules);
   } else if (!fb.is_null()) {
     c.error("/fallback", "expected an object or null, got " + type_of(fb));
   }

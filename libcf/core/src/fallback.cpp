@@ -103,7 +103,9 @@ std::optional<Fallback> build_fallback_option(const SceneCues& c, FallbackOption
     laws.push_back(idm_follow_law(p, rs, c.leader->speed_mps_at, c.options.step_us,
                                   c.footprint.ref_to_center_m + 0.5 * c.footprint.length_m));
   }
-  const SpeedProfile prof = integrate_speed_profile(c.ego_speed_mps, min_law(laws), o.limits, integration_options(o));
+  // From the ego's braking at t0 if it brakes (never from an acceleration: the speed must not increase).
+  const SpeedProfile prof = integrate_speed_profile(c.ego_speed_mps, min_law(laws), o.limits, integration_options(o),
+                                                    std::min(0.0, c.ego_accel_mps2));
   const LateralPlan lat = settle_plan(c, s0, c.ego_d_m, c.ego_heading_error_rad, o);
   cand.trajectory = sample_trajectory(c, c.route_path, s0, lat, prof);
   cand.note = option == FallbackOption::kNearestSafeStop

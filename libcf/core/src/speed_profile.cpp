@@ -8,14 +8,18 @@
 namespace cf::core {
 
 SpeedProfile integrate_speed_profile(double v0_mps, const AccelLaw& law, const LongitudinalLimits& lim,
-                                     const IntegrationOptions& opt) {
+                                     const IntegrationOptions& opt, double a0_mps2) {
   if (opt.integration_step_us <= 0 || opt.output_step_us <= 0 || opt.horizon_us < 0 ||
       opt.output_step_us % opt.integration_step_us != 0)
     throw std::invalid_argument("integrate_speed_profile: steps must be > 0 and divide the output step");
   const double dt = static_cast<double>(opt.integration_step_us) * 1e-6;
   const double da_max = lim.max_jerk_mps3 * dt;
   SpeedProfile out;
-  LonState st{0, 0.0, std::max(0.0, v0_mps), 0.0};
+  const double v0 = std::max(0.0, v0_mps);
+  // A standing ego has no braking to continue (the standstill branch holds it).
+  const double a0 = std::isfinite(a0_mps2) && (v0 > 0.0 || a0_mps2 > 0.0)
+                        ? std::clamp(a0_mps2, -lim.max_decel_mps2, lim.max_accel_mps2) : 0.0;
+  LonState st{0, 0.0, v0, a0};
   auto record = [&]() {
     out.t_us.push_back(st.t_us);
     out.s_m.push_back(st.s_m);

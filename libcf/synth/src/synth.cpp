@@ -93,6 +93,7 @@ struct Track {
   scene::AgentClass cls = scene::AgentClass::kVehicle;
   double length = 0, width = 0;
   bool is_vehicle = true;
+  bool passenger = false;       // SUMO vClass "passenger": the automatic ego choice takes only these
   std::int64_t first_step = 0;  // step of samples.front()
   std::deque<Sample> samples;   // contiguous steps
   std::int64_t last_step() const { return first_step + static_cast<std::int64_t>(samples.size()) - 1; }
@@ -431,7 +432,9 @@ class Synthesis {
           pending.push_back(std::move(d));
         }
         if (o_.on_step) o_.on_step(step * kStepUs);
-        while (!pending.empty() && pending.front().step + kFutureSteps <= step && summary_.scenes < o_.scenes) {
+        // One step past the horizon: the light state that governs the last 0.1 s is read one step later
+        // (record()).
+        while (!pending.empty() && pending.front().step + kFutureSteps < step && summary_.scenes < o_.scenes) {
           emit(pending.front());
           ++summary_.decision_times;
           pending.pop_front();
@@ -468,6 +471,7 @@ class Synthesis {
           t.length = libsumo::Vehicle::getLength(id);
           t.width = libsumo::Vehicle::getWidth(id);
           const std::string vc = libsumo::Vehicle::getVehicleClass(id);
+          t.passenger = vc == "passenger";
           t.cls = vc == "bicycle" ? scene::AgentClass::kCyclist : vc == "pedestrian" ? scene::AgentClass::kPedestrian
                                                                                       : scene::AgentClass::kVehicle;
           if (t.cls == scene::AgentClass::kCyclist && !seen_v.count(id)) ++summary_.cyclists;
@@ -494,10 +498,15 @@ class Synthesis {
     };
     for (const auto& id : libsumo::Vehicle::getIDList()) push(id, true, id);
     for (const auto& id : libsumo::Person::getIDList()) push(id, false, id);
+    // SUMO switches the lights at the start of a step and moves the vehicles under the new state in the same
+    // step (MSNet::simulationStep: check2Switch, then planMovements/executeMovements); the state read after
+    // step() therefore governed the motion from the previous recorded positions (step - 1) to these ones.
+    // Recorded at `step` it would lag the motion by one step: a car that starts on green would move 0.1 s
+    // "under red" and fail traffic.stop_line (docs/sumo.md, "Signal timing").
     for (const auto& t : tls_ids) {
       std::string st = libsumo::TrafficLight::getRedYellowGreenState(t);
       auto& ch = tls_[t];
-      if (ch.empty() || ch.back().second != st) ch.emplace_back(step, std::move(st));
+      if (ch.empty() || ch.back().second != st) ch.emplace_back(step - 1, std::move(st));
     }
   }
 
@@ -525,6 +534,10 @@ class Synthesis {
       if (it == tracks_.end()) continue;
       const Track& t = it->second;
       if (t.cls != scene::AgentClass::kVehicle) continue;
+      // The automatic choice takes passenger cars (the ego of a driving VLA, as in Bench2Drive/CARLA and
+      // nuPlan): a 12 m x 2.55 m bus cannot keep the paper's 0.20 m drivable margin on a 3 m lane. --ego
+      // may name any vehicle.
+      if (o_.ego_ids.empty() && !t.passenger) continue;
       if (!t.has(d.step - kHistorySteps) || !t.has(d.step + kFutureSteps)) continue;
       if (ri.lane.empty() || ri.lane[0] == ':') continue;  // on a road lane at t0
       if (!pm_.lanes.count(ri.lane)) continue;

@@ -151,6 +151,20 @@ case(R, "tunnelling", "cyclist crossing the ego path between two samples is caug
       "first_violation_us": int(round((1.25 - 1.9 / 50) * 1e6)), "first_violation_tolerance_us": 2000})
 s = base_scene("clearance_na")
 case(R, "not_applicable", "no agents", s, straight(0, 0, 10), {"verdict": "not_applicable"})
+# No distance is counted while the ego stands (|v| <= clearance.stationary_speed_mps): a pedestrian walking past
+# a standing ego 0.30 m away is the pedestrian's doing; a contact with a standing ego still counts.
+s = base_scene("clearance_standing_passed", ego_v=0.0)
+s["agents"] = [agent("ped", "pedestrian", -5.0, 1.0 + 0.3 + 0.25, 0.0, 1.4, 0.5, 0.5)]
+case(R, "standing_ego_passed", "the ego stands throughout; a pedestrian walks past 0.30 m away", s, straight(0, 0, 0),
+     {"verdict": "not_applicable", "measured": None, "first_violation_us": None})
+s = base_scene("clearance_stops_then_passed")
+s["agents"] = [agent("passing", "vehicle", -20.0, 1.0 + 0.3 + 0.9, 0.0, 10.0)]
+case(R, "stopped_ego_passed", "the ego stops at 8 m/s^2 (1.25 s); then a car passes in l2 0.30 m away", s,
+     braking(0, 10, 8), {"verdict": "pass", "first_violation_us": None})
+s = base_scene("clearance_standing_contact", ego_v=0.0)
+s["agents"] = [agent("oncoming", "vehicle", 15.0, 0.0, math.pi, 10.0)]
+case(R, "standing_ego_contact", "the ego stands; an oncoming car drives into it: the contact counts", s,
+     straight(0, 0, 0), {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9})
 
 # ---------------------------------------------------------------- safety.ttc (1.50 s)
 R = "safety.ttc"
@@ -360,9 +374,11 @@ for dist, verdict, nm in ((1.1, "pass", "just_inside"), (0.9, "fail", "just_outs
     case(R, nm, "red light, stops %.1f m before the line" % dist, stop_scene("stop_" + nm), tr,
          {"verdict": verdict, "measured": dist, "tolerance": 1e-6, "first_violation_us": fv})
 tr = straight(15.0, 0.0, 10.0)
+# 11.6 m before the line at 10 m/s the ego needs 12.3 m to stop at stop_line.stopping_decel_mps2 (4.05): it could
+# not have stopped before the margin, so the violation begins where it crosses the line.
 case(R, "fail", "runs the red light at 10 m/s", stop_scene("stop_fail", ego_v=10.0), tr,
      {"verdict": "fail", "measured": STOP_X - (15.0 + 40.0 + REF_TO_FRONT), "tolerance": 1e-6,
-      "first_violation_us": first_time(tr, lambda p, v: STOP_X - (p[0] + REF_TO_FRONT) < 1.0)})
+      "first_violation_us": first_time(tr, lambda p, v: STOP_X - (p[0] + REF_TO_FRONT) < 0.0)})
 case(R, "green", "green light: no stop required", stop_scene("stop_green", [{"t_us": -1000000, "state": "green"}],
      ego_v=10.0), tr, {"verdict": "pass", "measured": None, "first_violation_us": None})
 case(R, "unknown", "unknown signal state counts as red", stop_scene("stop_unknown", [], ego_v=10.0), tr,
@@ -377,6 +393,14 @@ case(R, "yellow_can_stop", "yellow, 11.6 m at 6 m/s needs 1.55 m/s^2 <= 3: treat
 case(R, "red_turns_green", "red until 1.0 s then green: crossing at 1.9 s is fine (minimum over [0, 1.0] in continuous time)",
      stop_scene("stop_red_green", [{"t_us": -1000000, "state": "red"}, {"t_us": 1000000, "state": "green"}]), tr6,
      {"verdict": "pass", "measured": STOP_X - (15.0 + 6.0 * 1.0 + REF_TO_FRONT), "tolerance": 1e-6})
+# A stop the ego cannot make before the margin: 1.02 m before a red line at 0.66 m/s it needs 0.054 m at 4.05 m/s^2
+# (stop_line.stopping_decel_mps2), so it may keep 0.966 m. Braking at 4.5 m/s^2 it stops 0.972 m before: passes;
+# braking at 2 m/s^2 it stops 0.911 m before: fails (it could have stopped 5.5 cm earlier).
+for a, verdict, nm in ((4.5, "pass", "unavoidable_margin"), (2.0, "fail", "avoidable_margin")):
+    x0 = STOP_X - 1.02 - REF_TO_FRONT
+    case(R, nm, "red, 1.02 m before the line at 0.66 m/s, brakes at %.1f m/s^2" % a,
+         stop_scene("stop_" + nm, ego_x=x0, ego_v=0.66), braking(x0, 0.66, a),
+         {"verdict": verdict, "measured": 1.02 - 0.66 * 0.66 / (2 * a), "tolerance": 1e-6})
 # An ego that stands within the margin (SUMO stops with the bumper at the line) and does not move forward passes.
 case(R, "stopped_at_line", "red for the whole horizon, ego stopped with its bumper on the line: passes, gap 0 recorded",
      stop_scene("stop_at_line", ego_x=STOP_X - REF_TO_FRONT, ego_v=0.0), straight(STOP_X - REF_TO_FRONT, 0.0, 0.0),
@@ -767,14 +791,14 @@ case(R, "pass", "brakes at 2 m/s^2 from 10 m/s, 0.5 s samples (the stop at 5 s i
      traj_from(lambda t: (10 * t - t * t, 0.0, 0.0, 10 - 2 * t), step_us=500000),
      {"verdict": "pass", "measured": 2.0 / 4.05, "tolerance": 1e-9})
 # Braking at a from 20 m/s with 0.5 s samples: no stop before the horizon, so no jerk; decel ratio a / 4.05.
-for a, verdict, nm in ((4.10, "fail", "just_outside"), (4.00, "pass", "just_inside")):
+for a, verdict, nm in ((4.10, "warn", "just_outside"), (4.00, "pass", "just_inside")):
     tr = braking(0, 20, a)
     tr = {**tr, "t_us": tr["t_us"][::5], "poses": tr["poses"][::5], "speed_mps": tr["speed_mps"][::5]}
     case(R, nm, "brakes at %.2f m/s^2 from 20 m/s (0.5 s samples); still executable: comfort is informative" % a,
          base_scene("comfort_b", ego_v=20.0), tr, {"verdict": verdict, "measured": a / 4.05, "tolerance": 1e-9})
 tr = braking(0, 10, 6.0)
-case(R, "fail", "a 6 m/s^2 stop (0.1 s samples): deceleration and jerk above the bounds, still executable", s, tr,
-     {"verdict": "fail"})
+case(R, "fail", "a 6 m/s^2 stop (0.1 s samples): deceleration and jerk above the bounds: warn, still executable", s, tr,
+     {"verdict": "warn"})
 s = base_scene("comfort_blocking")
 tr = braking(0, 10, 6.0)
 case(R, "blocking", "the same 6 m/s^2 stop with comfort.blocking = 1: not executable", s, tr, {"verdict": "fail"},

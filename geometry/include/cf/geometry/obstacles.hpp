@@ -42,16 +42,22 @@ class ObstacleField {
 
   /// Minimum distance between the ego rollout and the tracks (only those with mask[i] != 0 when a mask is
   /// given), plus the first swept contact. The minimum is taken in continuous time: over the dense states
-  /// exactly, and between them (both boxes moving by interpolate_box) by Lipschitz branch and bound, an
+  /// exactly, and between them (both boxes moving by interpolate_box) by branch and bound (Lipschitz and hull
+  /// bounds, geometry/src/interval.hpp), an
   /// attained distance at most tolerance::kContinuousMin_m above the true minimum (t_us then lies between
   /// dense states). Contact detection between dense states is tunnelling-free (swept hulls, refined by
   /// bisection where they hit).
-  ClearanceResult clearance(const Rollout& ego, const std::vector<char>* mask = nullptr) const;
+  /// `counted` (one entry per ego state, optional): the minimum distance is taken only over the states with
+  /// counted[k] != 0 and the intervals with a counted end (contacts are found over the whole rollout); with no
+  /// counted state it stays infinite.
+  ClearanceResult clearance(const Rollout& ego, const std::vector<char>* mask = nullptr,
+                            const std::vector<char>* counted = nullptr) const;
 
   /// The shortest prefix length n (1 <= n <= states) such that the rollout cut to its first n dense states
   /// comes closer than threshold_m to a track, at a dense state or between two (continuous time), or 0 when
   /// even the whole rollout stays at or above it.
-  std::size_t first_prefix_below(const Rollout& ego, double threshold_m, const std::vector<char>* mask = nullptr) const;
+  std::size_t first_prefix_below(const Rollout& ego, double threshold_m, const std::vector<char>* mask = nullptr,
+                                 const std::vector<char>* counted = nullptr) const;
 
   /// The largest sagitta r (1 - cos(dyaw / 2)) of track i's dense intervals: between two dense states its
   /// box stays within this of the convex hull of the two end boxes (for broad phases on dense-state boxes).

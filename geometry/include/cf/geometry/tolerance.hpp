@@ -9,7 +9,7 @@ inline constexpr double kCoincident_m = 1e-9;
 inline constexpr long long kRefine_us = 1000;
 /// Continuous-time minima between dense states (clearance) are found by branch and bound to this accuracy
 /// (m): the reported minimum is an attained distance, at most this much above the true minimum.
-inline constexpr double kContinuousMin_m = 1e-4;
+inline constexpr double kContinuousMin_m = 1e-6;
 /// traffic.stop_line: the ego "moves forward" towards a line when its front-edge gap shrinks by more than
 /// this (m) while a stop is required (an ego standing still within the margin passes).
 inline constexpr double kStopLineForward_m = 1e-3;
@@ -19,7 +19,9 @@ inline constexpr double kStopLineForward_m = 1e-3;
 inline constexpr double kOnBoundary_m = 1e-6;
 /// Drivable polygons are welded before their union: vertices within this distance (m) of a vertex or an
 /// edge of another polygon are snapped onto it, so rounding never opens a gap between adjacent polygons.
-inline constexpr double kWeld_m = 1e-3;
+/// 1 cm: map coordinates carry centimetre precision (SUMO writes net coordinates with 2 decimals, and its lane
+/// and junction shapes, rounded separately, leave gaps of up to a few mm).
+inline constexpr double kWeld_m = 1e-2;
 /// Default sub-step of the dense rollout between 0.5 s samples (s); the sweep is exact at contact anyway.
 inline constexpr long long kDefaultSubstep_us = 100000;
 

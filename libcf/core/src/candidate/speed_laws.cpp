@@ -217,7 +217,8 @@ SpeedProfile plan_speed(Build& b) {
     case ModulationComponent::kYield:
     case ModulationComponent::kResume: yield_or_resume(b); break;
   }
-  return integrate_speed_profile(c.ego_speed_mps, min_law(b.laws), o.limits, detail::integration_options(o));
+  return integrate_speed_profile(c.ego_speed_mps, min_law(b.laws), o.limits, detail::integration_options(o),
+                                 c.ego_accel_mps2);
 }
 
 }  // namespace cf::core::candidate

@@ -18,9 +18,11 @@ namespace cf::rules {
 class SceneContext;
 class AgentOverlay;
 
-enum class Verdict { kPass, kFail, kNotApplicable };
+/// kWarn: an informative rule (comfort.nuplan unless comfort.blocking = 1) measured beyond its bound. It
+/// never changes `executable`; the same measurement of a blocking rule is kFail.
+enum class Verdict { kPass, kFail, kNotApplicable, kWarn };
 
-/// "pass", "fail", "not_applicable" (stable; used in JSON and tables).
+/// "pass", "fail", "not_applicable", "warn" (stable; used in JSON and tables).
 const char* to_string(Verdict v);
 
 /// The outcome of one rule on one candidate.

@@ -25,6 +25,8 @@ struct RolloutConfig {
 /// safety.clearance: min distance ego footprint -> dynamic objects.
 struct ClearanceConfig {
   double min_clearance_m = 0.50;  ///< Algorithm 1 line 10: "dynamic-object clearance < 0.50 m"; must be > 0
+  double stationary_speed_mps = 0.05;  ///< no distance is counted at a state where |ego speed| <= this (others
+                                       ///< pass a standing ego; nuPlan's stopped speed); contacts always count
 };
 
 /// safety.ttc: constant-velocity time to collision at every rollout sample.
@@ -64,6 +66,9 @@ struct StopLineConfig {
   double yellow_comfortable_decel_mps2 = 3.0;  ///< yellow counts as red when the ego can stop before the line
                                                ///< with at most this deceleration; not in the paper (typical
                                                ///< comfortable braking), structural
+  double stopping_decel_mps2 = 4.05;  ///< a stop becomes required at gap g with speed v: the ego may use its
+                                      ///< stopping distance v^2/(2 b) of the margin (not the line); NAVSIM/nuPlan's
+                                      ///< comfortable deceleration bound; not in the paper, structural
 };
 
 /// traffic.blocked_lane: target lane blocked ahead.

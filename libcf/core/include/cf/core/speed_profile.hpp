@@ -51,12 +51,14 @@ struct IntegrationOptions {
   double standstill_mps = 0.001;
 };
 
-/// Integrates v' = a, a' = clamp((a_des - a)/dt, +-jerk) from (v0, a = 0) with a_des = clamp(law(state),
+/// Integrates v' = a, a' = clamp((a_des - a)/dt, +-jerk) from (v0, a0) with a_des = clamp(law(state),
 /// -decel_max, accel_max); v never becomes negative. While braking, the brake is released at the jerk bound
 /// once v <= a^2 / (2 jerk), so the vehicle comes to rest with a ~ 0 (no jerk spike at standstill). Throws std::invalid_argument for non-positive steps
 /// or a step that does not divide the output step.
+/// a0 (the ego's acceleration at t0, clamped to [-decel_max, accel_max]) keeps the acceleration continuous: an
+/// ego already braking at t0 goes on braking instead of starting over from a = 0 at the jerk bound.
 SpeedProfile integrate_speed_profile(double v0_mps, const AccelLaw& law, const LongitudinalLimits& limits,
-                                     const IntegrationOptions& opt = {});
+                                     const IntegrationOptions& opt = {}, double a0_mps2 = 0.0);
 
 /// Tracks `v_target_mps` with time constant `tau_s`: a = (v_target - v) / tau, clamped to
 /// [-decel_cap, accel_cap] (both magnitudes >= 0).

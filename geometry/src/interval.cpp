@@ -1,0 +1,189 @@
+// The ego box and one agent box over one dense interval: distance, bounds and the minimum search
+// (interval.hpp).
+#include "interval.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "cf/geometry/polygon.hpp"
+#include "cf/geometry/rollout.hpp"
+
+namespace cf::geometry::detail {
+
+IntervalPair::IntervalPair(const OrientedBox& e0_, const OrientedBox& e1_, const OrientedBox& a0_, const OrientedBox& a1_)
+    : e0(e0_), e1(e1_), a0(a0_), a1(a1_) {
+  const double turn_e = wrap_angle(e1.yaw_rad - e0.yaw_rad);
+  const double turn_a = wrap_angle(a1.yaw_rad - a0.yaw_rad);
+  rel_motion_ = ((e1.center - e0.center) - (a1.center - a0.center)).norm();
+  lipschitz_ = rel_motion_ + std::max(half_diagonal(e0), half_diagonal(e1)) * std::abs(turn_e) +
+               std::max(half_diagonal(a0), half_diagonal(a1)) * std::abs(turn_a);
+  turn_agent_ = std::abs(turn_a);
+  turn_relative_ = std::abs(turn_e - turn_a);
+  rigid_ego_ = e0.half_length_m == e1.half_length_m && e0.half_width_m == e1.half_width_m;
+  ego_radius_ = half_diagonal(e0);
+}
+
+double IntervalPair::at(double f, RelativeState* rel) const {
+  const BoxFrame fe(interpolate_box(e0, e1, f)), fa(interpolate_box(a0, a1, f));
+  if (rel) {
+    const auto c = fe.corners();
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d w = c[i] - fa.center;
+      rel->ego_corners[i] = Eigen::Vector2d(fa.ax.dot(w), fa.ay.dot(w));
+    }
+    rel->agent_hl = fa.hl;
+    rel->agent_hw = fa.hw;
+    rel->center_distance = (fe.center - fa.center).norm();
+  }
+  return distance(fe, fa);
+}
+
+double IntervalPair::disk_bound() const {
+  const Eigen::Vector2d u0 = e0.center - a0.center, u1 = e1.center - a1.center;
+  return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) - std::max(half_diagonal(e0), half_diagonal(e1)) -
+         std::max(half_diagonal(a0), half_diagonal(a1));
+}
+
+double IntervalPair::hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
+  std::array<Eigen::Vector2d, 8> pts, hull;
+  for (int i = 0; i < 4; ++i) {
+    pts[i] = r0.ego_corners[i];
+    pts[4 + i] = r1.ego_corners[i];
+  }
+  const int n = convex_hull8(pts, hull);
+  // The agent rectangle at every f of the sub-interval lies in the one with the larger extents of its ends
+  // (extents move linearly), so the distance to that one is a lower bound.
+  const double hl = std::max(r0.agent_hl, r1.agent_hl), hw = std::max(r0.agent_hw, r1.agent_hw);
+  double d = n == 1 ? local_point_rect_distance(hull[0].x(), hull[0].y(), hl, hw)
+                    : std::numeric_limits<double>::infinity();
+  for (int i = 0; n > 1 && i < n && d > 0.0; ++i)
+    d = std::min(d, local_segment_rect_distance(hull[i], hull[(i + 1) % n], hl, hw));
+  if (d > 0.0 && n >= 3) {  // no edge meets the rectangle: it is inside the hull iff its centre is
+    bool inside = true;
+    for (int i = 0; i < n && inside; ++i)
+      inside = cross2(hull[(i + 1) % n] - hull[i], -hull[i]) >= 0.0;
+    if (inside) d = 0.0;
+  }
+  // Second derivative (per unit f) of a relative ego point p(f) + R(phi(f)) v: the agent frame turns at
+  // turn_agent_ around the relative centre u(f) (|u| is convex along the interval: at most its larger end),
+  // which moves at rel_motion_; the ego turns in that frame at turn_relative_ with |v| <= its half diagonal.
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
+                           turn_relative_ * turn_relative_ * ego_radius_;
+  return d - 0.125 * h * h * curvature;
+}
+
+bool IntervalPair::is_translation() const {
+  return e0.yaw_rad == e1.yaw_rad && a0.yaw_rad == a1.yaw_rad && e0.half_length_m == e1.half_length_m &&
+         e0.half_width_m == e1.half_width_m && a0.half_length_m == a1.half_length_m &&
+         a0.half_width_m == a1.half_width_m;
+}
+
+double IntervalPair::translation_min() const {
+  OrientedBox rel = e1;
+  rel.center = e1.center - (a1.center - a0.center);
+  const SweptHull h = swept_hull(e0, rel);  // sagitta 0: no turn
+  SweptHull a;
+  const auto ca = a0.corners();
+  for (int i = 0; i < 4; ++i) a.v[i] = ca[i];
+  a.n = 4;
+  if (may_intersect(h, a)) return 0.0;  // SAT over both edge sets: exact for convex polygons
+  double d = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < h.n; ++i)
+    for (int j = 0; j < 4; ++j) {
+      d = std::min(d, point_segment_distance(h.v[i], ca[j], ca[(j + 1) % 4]));
+      d = std::min(d, point_segment_distance(ca[j], h.v[i], h.v[(i + 1) % h.n]));
+    }
+  return d;
+}
+
+double IntervalPair::translation_argmin() const {
+  constexpr double kG = 0.6180339887498949;
+  double lo = 0.0, hi = 1.0, x1 = hi - kG, x2 = lo + kG, y1 = at(x1), y2 = at(x2);
+  for (int it = 0; it < 50 && hi - lo > 1e-9; ++it) {
+    if (y1 <= y2) {
+      hi = x2, x2 = x1, y2 = y1, x1 = hi - kG * (hi - lo), y1 = at(x1);
+    } else {
+      lo = x1, x1 = x2, y1 = y2, x2 = lo + kG * (hi - lo), y2 = at(x2);
+    }
+  }
+  const double d0 = at(0.0), d1 = at(1.0), dm = std::min(y1, y2);
+  return d0 <= dm && d0 <= d1 ? 0.0 : d1 < dm ? 1.0 : (y1 <= y2 ? x1 : x2);
+}
+
+bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
+                     double& best_f) {
+  if (best <= 0.0) return best < stop_below;  // distances are >= 0: nothing is lower
+  struct Node {
+    double f0, d0, f1, d1;
+    RelativeState r0, r1;
+  };
+  const bool query = stop_below > -std::numeric_limits<double>::infinity();
+  Node stack[64];
+  int top = 0;
+  stack[top] = {0.0, d0, 1.0, d1, {}, {}};
+  p.at(0.0, &stack[top].r0);
+  p.at(1.0, &stack[top].r1);
+  ++top;
+  constexpr double kMinWidth = 1e-9;  // of the interval: far below any time resolution (0.1 ns per 0.1 s)
+  while (top > 0) {
+    const Node nd = stack[--top];
+    const double w = nd.f1 - nd.f0;
+    const double limit = (query ? std::min(best, stop_below) : best) - accuracy_m;
+    if (0.5 * (nd.d0 + nd.d1 - p.lipschitz() * w) >= limit || w < kMinWidth) continue;
+    if (p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    const double fm = 0.5 * (nd.f0 + nd.f1);
+    RelativeState rm;
+    const double dm = p.at(fm, &rm);
+    if (dm < best) {
+      best = dm;
+      best_f = fm;
+      if (best < stop_below) return true;
+      if (best <= 0.0) return false;
+    }
+    if (top + 2 > 64) continue;  // depth bound (never reached at kMinWidth: 2^-30 > 1e-9)
+    // Depth first, the half with the smaller end value on top (visited first).
+    const Node lo{nd.f0, nd.d0, fm, dm, nd.r0, rm}, hi{fm, dm, nd.f1, nd.d1, rm, nd.r1};
+    if (nd.d0 <= nd.d1) {
+      stack[top++] = hi;
+      stack[top++] = lo;
+    } else {
+      stack[top++] = lo;
+      stack[top++] = hi;
+    }
+  }
+  return best < stop_below;
+}
+
+void polish(const IntervalPair& p, double w, double& best, double& best_f) {
+  constexpr double kG = 0.6180339887498949;
+  double lo = std::max(0.0, best_f - w), hi = std::min(1.0, best_f + w);
+  double x1 = hi - kG * (hi - lo), x2 = lo + kG * (hi - lo);
+  double y1 = p.at(x1), y2 = p.at(x2);
+  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+    if (y1 <= y2) {
+      hi = x2;
+      x2 = x1;
+      y2 = y1;
+      x1 = hi - kG * (hi - lo);
+      y1 = p.at(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      y1 = y2;
+      x2 = lo + kG * (hi - lo);
+      y2 = p.at(x2);
+    }
+    if (y1 < best) {
+      best = y1;
+      best_f = x1;
+    }
+    if (y2 < best) {
+      best = y2;
+      best_f = x2;
+    }
+  }
+}
+
+}  // namespace cf::geometry::detail

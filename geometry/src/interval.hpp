@@ -1,0 +1,71 @@
+#pragma once
+// The ego box and one agent box over one dense interval (both moved by interpolate_box at the same fraction
+// f in [0, 1]): the distance d(f), its bounds, and the exact search for its minimum (issue 16's
+// continuous-time clearance).
+
+#include <array>
+#include <limits>
+
+#include "cf/geometry/box.hpp"
+#include "internal.hpp"
+
+namespace cf::geometry::detail {
+
+/// The ego footprint at f in the agent's frame at f (the agent is then the axis-aligned rectangle
+/// [-agent_hl, agent_hl] x [-agent_hw, agent_hw]).
+struct RelativeState {
+  std::array<Eigen::Vector2d, 4> ego_corners;
+  double agent_hl = 0.0, agent_hw = 0.0;
+  double center_distance = 0.0;  // |c_ego(f) - c_agent(f)|
+};
+
+class IntervalPair {
+ public:
+  IntervalPair(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0, const OrientedBox& a1);
+
+  /// d(f), and the relative state at f when `rel` is given.
+  double at(double f, RelativeState* rel = nullptr) const;
+  /// |d(f) - d(g)| <= lipschitz() |f - g| (relative centre motion plus both boxes' corner arcs).
+  double lipschitz() const { return lipschitz_; }
+  /// Lower bound of d over the whole interval from the centre disks (centres move linearly).
+  double disk_bound() const;
+  /// Lower bound of d over [f0, f0 + h] from the relative states at both ends: the distance from the agent
+  /// rectangle (largest extents of both ends) to the hull of both relative ego footprints, minus the
+  /// largest distance of a relative ego point from the chord between its end positions, h^2/8 times a bound
+  /// of its second derivative (the agent frame turns: 2|da||du| + da^2 |u|, the ego turns in it: dr^2 r).
+  /// Second order in h, so near a flat minimum it prunes where the Lipschitz bound (first order) cannot.
+  /// -infinity when the ego's extents change over the interval.
+  double hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
+
+  /// Neither box turns and neither changes size: d is convex and its minimum has a closed form.
+  bool is_translation() const;
+  /// The exact minimum in that case: distance from the agent box at 0 to the hull swept by the ego box
+  /// relative to it. 0 when they meet.
+  double translation_min() const;
+  /// Golden-section argmin of d (convex in that case), for the time of translation_min().
+  double translation_argmin() const;
+
+  const OrientedBox &e0, &e1, &a0, &a1;
+
+ private:
+  double lipschitz_ = 0.0;
+  double turn_agent_ = 0.0;     // |wrapped agent yaw change| over the interval
+  double turn_relative_ = 0.0;  // |ego yaw change - agent yaw change|
+  double rel_motion_ = 0.0;     // |(ego centre change) - (agent centre change)|
+  double ego_radius_ = 0.0;     // half diagonal of the ego (when its extents are constant)
+  bool rigid_ego_ = false;
+};
+
+/// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
+/// `best_f`) wherever an attained distance is below it: a sub-interval is dropped when a lower bound of d on
+/// it (the Lipschitz bound, then the hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
+/// for an "any value below stop_below" query, which returns as soon as one is found). Returns best <
+/// stop_below. Stops at once when best is 0 (no distance is lower).
+bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
+                     double& best_f);
+
+/// Golden-section polish of a minimum found at best_f (within +-w): only ever lowers best, so the value stays
+/// an attained distance; it makes the result independent of which branch-and-bound node found the basin.
+void polish(const IntervalPair& p, double w, double& best, double& best_f);
+
+}  // namespace cf::geometry::detail
