@@ -10,6 +10,7 @@ add_library(cf_geometry
   src/line_gap.cpp
   src/obstacles.cpp
   src/rollout.cpp
+  src/segment_tree.cpp
   src/weld.cpp)
 add_library(cf::geometry ALIAS cf_geometry)
 target_include_directories(cf_geometry PUBLIC

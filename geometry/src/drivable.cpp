@@ -1,5 +1,6 @@
-// Drivable area: CGAL union once per scene (cgal_polygon.cpp), then a uniform grid over the boundary segments
-// for per-pose queries (nearest boundary segment, crossing-number point location).
+// Drivable area: CGAL union once per scene (cgal_polygon.cpp), then per-pose queries on two indexes of the
+// boundary segments, both built in O(n log n): an AABB tree (segment_tree.hpp) for the nearest boundary segment
+// (point and box distance), a uniform grid for crossing-number point location.
 #include "cf/geometry/buckets.hpp"
 #include "cf/geometry/drivable.hpp"
 
@@ -16,6 +17,7 @@
 #include "cf/geometry/polygon.hpp"
 #include "cgal_polygon.hpp"
 #include "internal.hpp"
+#include "segment_tree.hpp"
 
 namespace cf::geometry {
 
@@ -23,141 +25,46 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Sample spacing (m) of the box points whose distance from the area defines a negative clearance.
 constexpr double kSampleStep_m = 0.1;
-/// Slack (m) of the per-cell candidate lists and of every pruning bound over them, far above rounding: this
-/// much, plus 64 ulps of the largest coordinate involved (`Impl::slack_m`, `slack_at`), so the argument holds
-/// at map coordinates in the millions of metres as well.
+/// Slack (m) of every pruning bound of the nearest-segment searches, far above rounding: this much, plus 64 ulps
+/// of the largest coordinate involved (`Impl::slack_m`, `slack_at`), so the argument holds at map coordinates in
+/// the millions of metres as well.
 constexpr double kCandSlack_m = 1e-9;
 double slack_at(double magnitude_m) {
   return kCandSlack_m + 64.0 * std::numeric_limits<double>::epsilon() * std::abs(magnitude_m);
 }
 
-struct Segment {
-  Eigen::Vector2d a, b;
-  detail::Aabb box;
-};
-
-/// Per-thread "visited in this query" marks for the segments of one area: a query starts a new generation,
-/// so nothing is cleared between queries (the marks are reset only when the generation counter wraps).
-class SeenStamps {
- public:
-  void begin(std::size_t n) {
-    if (stamp_.size() < n) stamp_.resize(n, 0);
-    if (++gen_ == 0) {
-      std::fill(stamp_.begin(), stamp_.end(), 0u);
-      gen_ = 1;
-    }
-  }
-  /// True the first time segment i is seen in this query.
-  bool first_visit(std::size_t i) {
-    if (stamp_[i] == gen_) return false;
-    stamp_[i] = gen_;
-    return true;
-  }
-
- private:
-  std::vector<std::uint32_t> stamp_;
-  std::uint32_t gen_ = 0;
-};
-
-SeenStamps& seen_stamps(std::size_t n) {
-  thread_local SeenStamps s;
-  s.begin(n);
-  return s;
-}
 }  // namespace
+
+using Segment = detail::TreeSegment;
 
 struct DrivableArea::Impl {
   std::vector<PolygonWithHoles2> polygons;
-  std::vector<Segment> segs;
+  // The boundary segments in an AABB tree: the nearest-segment queries (point and box distance).
+  detail::SegmentTree tree;
   struct Ring {
     Eigen::Vector2d vertex;  // any vertex, to test whether a whole ring lies inside a box
     detail::Aabb box;
   };
   std::vector<Ring> rings;
-  // Uniform grid over the boundary's bounding box; cell (i, j) lists the segments whose AABB meets it.
+  // Uniform grid over the boundary's bounding box for point location: cell (i, j) lists the segments that
+  // pass through it (a conservative rasterisation, a few cells per segment), at most kCellsPerSegment cells
+  // per segment in all.
   Eigen::Vector2d origin = Eigen::Vector2d::Zero();
   double cell_m = 1.0;
   double slack_m = kCandSlack_m;  // slack_at(the largest boundary coordinate)
   int nx = 0, ny = 0;
   std::vector<int> cell_start;  // CSR offsets, size nx*ny+1
   std::vector<int> cell_segs;
-  // Per cell: the segments that can be nearest to some point of the cell (mindist(cell, s) <= min over s' of
-  // maxdist(cell, s')), so the nearest boundary segment to any box is among its cells' candidates.
-  std::vector<int> cand_start;
-  std::vector<int> cand_segs;
   // Per cell: 0 outside, 1 inside (no segment meets the cell), 2 mixed.
   std::vector<unsigned char> status;
-  // Per cell: distance from the cell to the nearest segment (a lower bound for every point of the cell).
-  std::vector<double> cell_lb;
-  // Per cell: the segment nearest to the cell centre (a warm start for box queries).
-  std::vector<int> cell_near;
 
-  detail::Aabb cell_box(int i, int j) const {
-    detail::Aabb b;
-    b.add(Eigen::Vector2d(origin.x() + i * cell_m, origin.y() + j * cell_m));
-    b.add(Eigen::Vector2d(origin.x() + (i + 1) * cell_m, origin.y() + (j + 1) * cell_m));
-    return b;
-  }
-  static double rect_segment_distance(const detail::Aabb& r, const Segment& s) {
-    const Eigen::Vector2d c = 0.5 * (r.lo + r.hi), h = 0.5 * (r.hi - r.lo);
-    return detail::local_segment_rect_distance(s.a - c, s.b - c, h.x(), h.y());
-  }
-
-  void build_candidates() {
-    const std::size_t ncell = static_cast<std::size_t>(nx) * ny;
-    cand_start.assign(ncell + 1, 0);
-    status.assign(ncell, 2);
-    cell_lb.assign(ncell, 0.0);
-    cell_near.assign(ncell, 0);
-    std::vector<int> found;
-    for (int j = 0; j < ny; ++j)
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-        const detail::Aabb r = cell_box(i, j);
-        const Eigen::Vector2d corner[4] = {r.lo, r.hi, {r.lo.x(), r.hi.y()}, {r.hi.x(), r.lo.y()}};
-        // Upper bound of the nearest-segment distance over the cell: min over segments of the max corner
-        // distance (point-segment distance is convex, so its maximum over the cell is at a corner).
-        const double ub = nearest(r, [&](const Segment& sg, double) {
-          double m = 0.0;
-          for (const auto& p : corner) m = std::max(m, point_segment_distance(p, sg.a, sg.b));
-          return m;
-        });
-        cell_lb[c] = nearest(r, [&](const Segment& sg, double) { return rect_segment_distance(r, sg); });
-        {
-          const Eigen::Vector2d mid = 0.5 * (r.lo + r.hi);
-          detail::Aabb mq;
-          mq.add(mid);
-          double bd = kInf;
-          nearest(mq, [&](const Segment& sg, double) {
-            const double d = point_segment_distance(mid, sg.a, sg.b);
-            if (d < bd) bd = d, cell_near[c] = static_cast<int>(&sg - segs.data());
-            return d;
-          });
-        }
-        // The slack keeps every segment that can be nearest despite the rounding of ub and of the distances.
-        const double lim = ub + slack_m;
-        found.clear();
-        const int k = static_cast<int>(std::ceil(lim / cell_m));
-        for (int jj = std::max(0, j - k); jj <= std::min(ny - 1, j + k); ++jj)
-          for (int ii = std::max(0, i - k); ii <= std::min(nx - 1, i + k); ++ii) {
-            const std::size_t cc = static_cast<std::size_t>(jj) * nx + ii;
-            for (int q = cell_start[cc]; q < cell_start[cc + 1]; ++q) {
-              const int si = cell_segs[static_cast<std::size_t>(q)];
-              if (rect_segment_distance(r, segs[static_cast<std::size_t>(si)]) <= lim) found.push_back(si);
-            }
-          }
-        std::sort(found.begin(), found.end());
-        found.erase(std::unique(found.begin(), found.end()), found.end());
-        cand_segs.insert(cand_segs.end(), found.begin(), found.end());
-        cand_start[c + 1] = static_cast<int>(cand_segs.size());
-        if (cell_start[c] == cell_start[c + 1]) status[c] = inside_full(0.5 * (r.lo + r.hi)) ? 1 : 0;
-      }
-  }
+  const std::vector<Segment>& segs() const { return tree.segments(); }
 
   int col(double x) const { return std::clamp(static_cast<int>(std::floor((x - origin.x()) / cell_m)), 0, nx - 1); }
   int row(double y) const { return std::clamp(static_cast<int>(std::floor((y - origin.y()) / cell_m)), 0, ny - 1); }
 
   void build() {
+    std::vector<Segment> all_segs;
     for (const auto& pw : polygons) {
       auto add_ring = [&](const Polygon2& r) {
         Ring ring;
@@ -168,90 +75,92 @@ struct DrivableArea::Impl {
           s.box.add(s.a);
           s.box.add(s.b);
           ring.box.add(s.a);
-          segs.push_back(s);
+          all_segs.push_back(s);
         }
         rings.push_back(ring);
       };
       add_ring(pw.outer);
       for (const auto& h : pw.holes) add_ring(h);
     }
-    if (segs.empty()) return;
+    if (all_segs.empty()) return;
+    tree = detail::SegmentTree(std::move(all_segs));
+    build_grid();
+    build_status();
+  }
+
+  /// Cells of about two mean segment lengths, but never more than kCellsPerSegment cells per segment
+  /// (a finely sampled boundary gets cells larger than its segments).
+  void build_grid() {
+    constexpr double kCellsPerSegment = 4.0;
+    const auto& sg = segs();
     detail::Aabb all;
     double total_len = 0.0;
-    for (const auto& s : segs) {
+    for (const auto& s : sg) {
       all.add(s.box);
       total_len += (s.b - s.a).norm();
     }
-    // About two mean segment lengths per cell, capped at ~4M cells.
+    const double n = static_cast<double>(sg.size());
     const Eigen::Vector2d ext = all.hi - all.lo;
-    cell_m = std::max({2.0 * total_len / static_cast<double>(segs.size()), 1e-3,
-                       std::sqrt(std::max(ext.x(), 1e-3) * std::max(ext.y(), 1e-3) / 4.0e6)});
+    cell_m = std::max({2.0 * total_len / n, 1e-3, std::sqrt(std::max(ext.x(), 1e-3) * std::max(ext.y(), 1e-3) / (kCellsPerSegment * n))});
     origin = all.lo;
     slack_m = slack_at(std::max({std::abs(all.lo.x()), std::abs(all.lo.y()), std::abs(all.hi.x()), std::abs(all.hi.y())}));
     nx = std::max(1, static_cast<int>(std::ceil(ext.x() / cell_m)) + 1);
     ny = std::max(1, static_cast<int>(std::ceil(ext.y() / cell_m)) + 1);
-    Buckets cells = build_buckets(segs.size(), static_cast<std::size_t>(nx) * ny, [&](std::size_t k, auto&& add) {
-      const auto& s = segs[k];
-      for (int j = row(s.box.lo.y()); j <= row(s.box.hi.y()); ++j)
-        for (int i = col(s.box.lo.x()); i <= col(s.box.hi.x()); ++i) add(static_cast<std::size_t>(j) * nx + i);
+    // Per row the segment passes through, the cells of its x-range within the row's y-range, both widened by
+    // `pad` (far above the rounding of the crossing abscissa inside_until computes, far below a cell).
+    const double pad = slack_m + 1e-6 * cell_m;
+    Buckets cells = build_buckets(sg.size(), static_cast<std::size_t>(nx) * ny, [&](std::size_t k, auto&& add) {
+      const Segment& s = sg[k];
+      const double dy = s.b.y() - s.a.y();
+      for (int j = row(s.box.lo.y() - pad); j <= row(s.box.hi.y() + pad); ++j) {
+        double x0 = s.box.lo.x(), x1 = s.box.hi.x();
+        if (dy != 0.0) {
+          const double y0 = std::max(s.box.lo.y(), origin.y() + j * cell_m - pad);
+          const double y1 = std::min(s.box.hi.y(), origin.y() + (j + 1) * cell_m + pad);
+          auto x_at = [&](double y) { return s.a.x() + (y - s.a.y()) * (s.b.x() - s.a.x()) / dy; };
+          const double xa = x_at(y0), xb = x_at(y1);
+          x0 = std::max(s.box.lo.x(), std::min(xa, xb));
+          x1 = std::min(s.box.hi.x(), std::max(xa, xb));
+        }
+        for (int i = col(x0 - pad); i <= col(x1 + pad); ++i) add(static_cast<std::size_t>(j) * nx + i);
+      }
     });
     cell_start = std::move(cells.start);
     cell_segs = std::move(cells.items);
   }
 
-  /// Minimum of dist(query, segment) over all boundary segments, searching grid rings outwards from the
-  /// query's AABB `q` until no unvisited cell can hold a closer segment. `dist(seg, best)` may return any
-  /// value >= best when the segment cannot improve on `best`.
-  template <class Dist>
-  double nearest(const detail::Aabb& q, const Dist& dist) const {
-    double best = kInf;
-    int i0 = col(q.lo.x()), i1 = col(q.hi.x()), j0 = row(q.lo.y()), j1 = row(q.hi.y());
-    auto visit = [&](int i, int j) {
-      const std::size_t c = static_cast<std::size_t>(j) * nx + i;
-      for (int k = cell_start[c]; k < cell_start[c + 1]; ++k) {
-        const Segment& s = segs[static_cast<std::size_t>(cell_segs[static_cast<std::size_t>(k)])];
-        if (q.distance(s.box) >= best) continue;
-        best = std::min(best, dist(s, best));
+  /// Status of the segment-free cells: the crossing parity of the +x ray from the cell centre, one sweep per
+  /// row from the right (each crossing of the row's centre line counted in the cell holding it, as
+  /// inside_until counts it), O(cells + listed segments).
+  void build_status() {
+    status.assign(static_cast<std::size_t>(nx) * ny, 2);
+    const auto& sg = segs();
+    for (int j = 0; j < ny; ++j) {
+      const double y = 0.5 * ((origin.y() + j * cell_m) + (origin.y() + (j + 1) * cell_m));
+      bool parity = false;
+      for (int i = nx - 1; i >= 0; --i) {
+        const std::size_t c = static_cast<std::size_t>(j) * nx + i;
+        if (cell_start[c] == cell_start[c + 1]) {
+          status[c] = parity ? 1 : 0;
+          continue;
+        }
+        for (int k = cell_start[c]; k < cell_start[c + 1]; ++k) {
+          const Segment& s = sg[static_cast<std::size_t>(cell_segs[static_cast<std::size_t>(k)])];
+          if ((s.a.y() > y) == (s.b.y() > y)) continue;
+          const double x = s.a.x() + (y - s.a.y()) * (s.b.x() - s.a.x()) / (s.b.y() - s.a.y());
+          if (col(x) == i) parity = !parity;
+        }
       }
-    };
-    for (int j = j0; j <= j1; ++j)
-      for (int i = i0; i <= i1; ++i) visit(i, j);
-    for (;;) {
-      if (best == 0.0) return best;
-      // Every unvisited segment lies outside the visited cell rectangle (sides at the grid edge are closed).
-      double margin = kInf;
-      if (i0 > 0) margin = std::min(margin, q.lo.x() - (origin.x() + i0 * cell_m));
-      if (i1 < nx - 1) margin = std::min(margin, origin.x() + (i1 + 1) * cell_m - q.hi.x());
-      if (j0 > 0) margin = std::min(margin, q.lo.y() - (origin.y() + j0 * cell_m));
-      if (j1 < ny - 1) margin = std::min(margin, origin.y() + (j1 + 1) * cell_m - q.hi.y());
-      if (best <= margin) return best;  // also returns when the whole grid has been visited (margin = inf)
-      const int ni0 = std::max(0, i0 - 1), ni1 = std::min(nx - 1, i1 + 1);
-      const int nj0 = std::max(0, j0 - 1), nj1 = std::min(ny - 1, j1 + 1);
-      for (int j = nj0; j <= nj1; ++j)
-        for (int i = ni0; i <= ni1; ++i)
-          if (i < i0 || i > i1 || j < j0 || j > j1) visit(i, j);
-      i0 = ni0, i1 = ni1, j0 = nj0, j1 = nj1;
     }
   }
 
-  /// Distance from p to the nearest boundary segment. Inside the grid: the minimum over the candidates of
-  /// p's cell (they include every segment that can be nearest to a point of the cell); outside it: the
-  /// ring search. Either way the minimum of point_segment_distance over a set holding the nearest segment.
+  /// Distance from p to the nearest boundary segment (the minimum of point_segment_distance over all of them).
   double point_boundary_distance(const Eigen::Vector2d& p) const {
-    const double fx = (p.x() - origin.x()) / cell_m, fy = (p.y() - origin.y()) / cell_m;
-    if (fx >= 0.0 && fy >= 0.0 && fx < nx && fy < ny) {
-      const std::size_t c = static_cast<std::size_t>(row(p.y())) * nx + col(p.x());
-      double best = kInf;
-      for (int k = cand_start[c]; k < cand_start[c + 1]; ++k) {
-        const Segment& s = segs[static_cast<std::size_t>(cand_segs[static_cast<std::size_t>(k)])];
-        if (s.box.distance2_to(p) > (best + slack_m) * (best + slack_m)) continue;
-        best = std::min(best, point_segment_distance(p, s.a, s.b));
-      }
-      return best;
-    }
-    detail::Aabb q;
-    q.add(p);
-    return nearest(q, [&](const Segment& s, double) { return point_segment_distance(p, s.a, s.b); });
+    double best = kInf;
+    tree.minimum([&](const detail::Aabb& b) { return b.distance2_to(p); },
+                 [&](const Segment& s) { return best = std::min(best, point_segment_distance(p, s.a, s.b)); },
+                 std::max(slack_m, slack_at(std::max(std::abs(p.x()), std::abs(p.y())))));
+    return best;
   }
 
   /// Distance of p from the area (0 inside).
@@ -321,11 +230,9 @@ struct DrivableArea::Impl {
   }
 
   /// Crossing-number point location along the +x ray through the point's grid row; each crossing is counted
-  /// in the one cell holding the crossing point, so segments listed in several cells count once.
-  bool inside_full(const Eigen::Vector2d& p) const { return inside_until(p, nx, false); }
-
-  /// As inside_full, but stops the ray at the first segment-free cell of the row, whose precomputed status
-  /// (constant over the cell) replaces the rest of the ray.
+  /// in the one cell holding the crossing point, so segments listed in several cells count once. The ray
+  /// stops at the first segment-free cell of the row, whose precomputed status (constant over the cell)
+  /// replaces the rest of the ray.
   bool inside(const Eigen::Vector2d& p) const {
     if (p.y() < origin.y() || p.y() > origin.y() + ny * cell_m || p.x() > origin.x() + nx * cell_m) return false;
     if (p.x() < origin.x()) return false;
@@ -346,7 +253,7 @@ struct DrivableArea::Impl {
     for (int i = col(p.x()); i < stop; ++i) {
       const std::size_t c = static_cast<std::size_t>(j) * nx + i;
       for (int k = cell_start[c]; k < cell_start[c + 1]; ++k) {
-        const Segment& s = segs[static_cast<std::size_t>(cell_segs[static_cast<std::size_t>(k)])];
+        const Segment& s = segs()[static_cast<std::size_t>(cell_segs[static_cast<std::size_t>(k)])];
         if ((s.a.y() > p.y()) == (s.b.y() > p.y())) continue;
         const double x = s.a.x() + (p.y() - s.a.y()) * (s.b.x() - s.a.x()) / (s.b.y() - s.a.y());
         if (x > p.x() && col(x) == i) in = !in;
@@ -359,82 +266,38 @@ struct DrivableArea::Impl {
 DrivableArea::DrivableArea(const std::vector<PolygonWithHoles2>& polygons) : impl_(std::make_unique<Impl>()) {
   impl_->polygons = detail::union_polygons(polygons);
   impl_->build();
-  if (!impl_->segs.empty()) impl_->build_candidates();
 }
 DrivableArea::~DrivableArea() = default;
 DrivableArea::DrivableArea(DrivableArea&&) noexcept = default;
 DrivableArea& DrivableArea::operator=(DrivableArea&&) noexcept = default;
 
-bool DrivableArea::empty() const { return impl_->segs.empty(); }
+bool DrivableArea::empty() const { return impl_->tree.empty(); }
 const std::vector<PolygonWithHoles2>& DrivableArea::polygons() const { return impl_->polygons; }
 
 double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const {
   const Impl& a = *impl_;
-  if (a.segs.empty()) return -kInf;
+  if (a.tree.empty()) return -kInf;
   const detail::BoxFrame frame(box);  // axes evaluated once (same values as axis_x() / axis_y() / corners())
   const Eigen::Vector2d ax = frame.ax, ay = frame.ay;
   const double hl = box.half_length_m, hw = box.half_width_m;
   detail::Aabb q;
   for (const auto& c : frame.corners()) q.add(c);
-  // Exact nearest boundary distance: the nearest segment is among the candidates of the cells the box meets.
-  double d_min = kInf, d2_min = kInf;
-  if (q.lo.x() > a.origin.x() + a.nx * a.cell_m || q.hi.x() < a.origin.x() || q.lo.y() > a.origin.y() + a.ny * a.cell_m ||
-      q.hi.y() < a.origin.y()) {
-    d_min = a.nearest(q, [&](const Segment& s, double) {
-      const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
-      return detail::local_segment_rect_distance({ra.dot(ax), ra.dot(ay)}, {rb.dot(ax), rb.dot(ay)}, hl, hw);
-    });
-  } else {
-    const int i0 = a.col(q.lo.x()), i1 = a.col(q.hi.x()), j0 = a.row(q.lo.y()), j1 = a.row(q.hi.y());
-    // Visit the cells in increasing order of their lower bound; stop once no cell can improve d_min.
-    constexpr int kMaxCells = 64;
-    struct CellOrder {
-      double lb;
-      int c;
-    };
-    CellOrder order[kMaxCells];  // uninitialised: only the first n entries are written and read
-    const int ncell = (i1 - i0 + 1) * (j1 - j0 + 1);
-    int n = 0;
-    // Neighbouring cells share most of their candidates: each segment is evaluated once per query (a
-    // per-thread stamp per segment, so nothing is cleared per query). The minimum does not depend on how
-    // often or in which order a segment is visited.
-    SeenStamps& seen = seen_stamps(a.segs.size());
-    auto visit = [&](std::size_t c) {
-      for (int k = a.cand_start[c]; k < a.cand_start[c + 1]; ++k) {
-        const int si = a.cand_segs[static_cast<std::size_t>(k)];
-        if (!seen.first_visit(static_cast<std::size_t>(si))) continue;
-        const Segment& s = a.segs[static_cast<std::size_t>(si)];
-        if (q.distance2(s.box) >= d2_min) continue;
-        const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
-        const Eigen::Vector2d la(ra.dot(ax), ra.dot(ay)), lb(rb.dot(ax), rb.dot(ay));
-        if (detail::local_segment_bbox_rect_distance2(la, lb, hl, hw) >= d2_min) continue;
-        d2_min = std::min(d2_min, detail::local_segment_rect_distance2(la, lb, hl, hw));
-        d_min = std::sqrt(d2_min);
-      }
-    };
-    {
-      // Warm start: the segment nearest to the centre of the box centre's cell gives a tight upper bound.
-      const Segment& s = a.segs[static_cast<std::size_t>(
-          a.cell_near[static_cast<std::size_t>(a.row(box.center.y())) * a.nx + a.col(box.center.x())])];
-      const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
-      d2_min = detail::local_segment_rect_distance2({ra.dot(ax), ra.dot(ay)}, {rb.dot(ax), rb.dot(ay)}, hl, hw);
-      d_min = std::sqrt(d2_min);
-    }
-    if (ncell <= kMaxCells) {
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i) {
-          const int c = j * a.nx + i;
-          order[static_cast<std::size_t>(n++)] = {a.cell_lb[static_cast<std::size_t>(c)], c};
-        }
-      std::sort(order, order + n, [](const CellOrder& x, const CellOrder& y) { return x.lb < y.lb || (x.lb == y.lb && x.c < y.c); });
-      for (int k = 0; k < n && order[static_cast<std::size_t>(k)].lb < d_min; ++k)
-        visit(static_cast<std::size_t>(order[static_cast<std::size_t>(k)].c));
-    } else {
-      for (int j = j0; j <= j1; ++j)
-        for (int i = i0; i <= i1; ++i)
-          if (a.cell_lb[static_cast<std::size_t>(j) * a.nx + i] < d_min) visit(static_cast<std::size_t>(j) * a.nx + i);
-    }
-  }
+  // Exact nearest boundary distance: the minimum of the box-frame segment-rectangle distance over every
+  // segment the tree cannot rule out (the world AABB distance is a lower bound of it, up to rounding far
+  // below the slack).
+  double d2_min = kInf, d_min = kInf;
+  const double slack = std::max(a.slack_m, slack_at(std::max(std::abs(box.center.x()), std::abs(box.center.y())) + hl + hw));
+  a.tree.minimum([&](const detail::Aabb& b) { return q.distance2(b); },
+                 [&](const Segment& s) {
+                   const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
+                   const Eigen::Vector2d la(ra.dot(ax), ra.dot(ay)), lb(rb.dot(ax), rb.dot(ay));
+                   const double lim = d_min + slack;
+                   if (detail::local_segment_bbox_rect_distance2(la, lb, hl, hw) > lim * lim) return d_min;
+                   const double d2 = detail::local_segment_rect_distance2(la, lb, hl, hw);
+                   if (d2 < d2_min) d2_min = d2, d_min = std::sqrt(d2);
+                   return d_min;
+                 },
+                 slack);
   auto in_box = [&](const Eigen::Vector2d& p) {
     const Eigen::Vector2d r = p - box.center;
     return std::abs(r.dot(ax)) <= hl && std::abs(r.dot(ay)) <= hw;
@@ -460,30 +323,28 @@ double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const
   if (d_min > 0.0) return -tolerance::kCoincident_m;  // e.g. a hole smaller than the sample step inside the box
   // The box touches the boundary and every sample is inside: inside iff no boundary segment enters the
   // box interior (a chord of a convex body meets the interior iff its midpoint does).
-  for (const auto& s : a.segs) {
-    if (!s.box.overlaps(q)) continue;
+  const bool enters = a.tree.any_overlapping(q, [&](const Segment& s) {
     const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
     const Eigen::Vector2d la(ra.dot(ax), ra.dot(ay)), lb(rb.dot(ax), rb.dot(ay));
     // Clip to the closed rectangle, then test the clipped chord's midpoint against the open one.
     double t0 = 0.0, t1 = 1.0;
     const Eigen::Vector2d d = lb - la;
-    bool hit = true;
     const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
     const double qq[4] = {la.x() + hl, hl - la.x(), la.y() + hw, hw - la.y()};
-    for (int k = 0; k < 4 && hit; ++k) {
+    for (int k = 0; k < 4; ++k) {
       if (p[k] == 0.0) {
-        if (qq[k] < 0.0) hit = false;
+        if (qq[k] < 0.0) return false;
       } else {
         const double r = qq[k] / p[k];
         if (p[k] < 0.0) t0 = std::max(t0, r);
         else t1 = std::min(t1, r);
-        if (t0 > t1) hit = false;
+        if (t0 > t1) return false;
       }
     }
-    if (!hit) continue;
     const Eigen::Vector2d m = la + 0.5 * (t0 + t1) * d;
-    if (std::abs(m.x()) < hl && std::abs(m.y()) < hw) return -tolerance::kCoincident_m;
-  }
+    return std::abs(m.x()) < hl && std::abs(m.y()) < hw;
+  });
+  if (enters) return -tolerance::kCoincident_m;
   return 0.0;
 }
 

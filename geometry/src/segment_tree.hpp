@@ -1,0 +1,110 @@
+#pragma once
+// A static bounding-volume hierarchy over 2-D segments (an AABB tree): built once in O(n log n) by median
+// splits, queried by branch and bound. The queries visit every segment that can matter, whatever the order
+// of the visit, so results that are minima or "any" tests equal the linear scan's bit for bit.
+
+#include <cstddef>
+#include <vector>
+
+#include "internal.hpp"
+
+namespace cf::geometry::detail {
+
+struct TreeSegment {
+  Eigen::Vector2d a, b;
+  Aabb box;
+};
+
+class SegmentTree {
+ public:
+  /// Segments per leaf.
+  static constexpr int kLeafSize = 4;
+
+  SegmentTree() = default;
+  /// Builds over `segs` (reordered: segments() holds them in tree order). O(n log n).
+  explicit SegmentTree(std::vector<TreeSegment> segs);
+
+  const std::vector<TreeSegment>& segments() const { return segs_; }
+  bool empty() const { return segs_.empty(); }
+
+  /// Branch and bound for a minimum over the segments. `lower2(box)` is a lower bound of the squared value
+  /// (squared distance, m^2) of every segment inside `box`; `visit(segment)` considers one segment and returns
+  /// the current minimum (m). A node or segment is skipped only when lower2 exceeds (minimum + slack_m)^2, so
+  /// with a slack above the rounding of lower2 and of the values every segment that could lower the minimum is
+  /// visited. The nearer child is visited first; the search stops when visit returns 0.
+  template <class Lower2, class Visit>
+  void minimum(Lower2&& lower2, Visit&& visit, double slack_m) const {
+    if (nodes_.empty()) return;
+    double lim2 = std::numeric_limits<double>::infinity();
+    auto update = [&](double best) {
+      const double l = best + slack_m;
+      lim2 = l * l;
+      return best == 0.0;
+    };
+    int stack[kMaxDepth];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& nd = nodes_[static_cast<std::size_t>(stack[--top])];
+      if (lower2(nd.box) > lim2) continue;
+      if (nd.count > 0) {
+        for (int k = nd.first; k < nd.first + nd.count; ++k) {
+          const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
+          if (lower2(s.box) > lim2) continue;
+          if (update(visit(s))) return;
+        }
+        continue;
+      }
+      const int l = stack_index(nd, true), r = stack_index(nd, false);
+      const double dl = lower2(nodes_[static_cast<std::size_t>(l)].box), dr = lower2(nodes_[static_cast<std::size_t>(r)].box);
+      if (dl <= dr) {
+        stack[top++] = r;
+        stack[top++] = l;
+      } else {
+        stack[top++] = l;
+        stack[top++] = r;
+      }
+    }
+  }
+
+  /// True when `test(segment)` holds for some segment whose box meets `query` (boxes tested with overlaps()).
+  template <class Test>
+  bool any_overlapping(const Aabb& query, Test&& test) const {
+    if (nodes_.empty()) return false;
+    int stack[kMaxDepth];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const Node& nd = nodes_[static_cast<std::size_t>(stack[--top])];
+      if (!nd.box.overlaps(query)) continue;
+      if (nd.count > 0) {
+        for (int k = nd.first; k < nd.first + nd.count; ++k) {
+          const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
+          if (s.box.overlaps(query) && test(s)) return true;
+        }
+        continue;
+      }
+      stack[top++] = stack_index(nd, false);
+      stack[top++] = stack_index(nd, true);
+    }
+    return false;
+  }
+
+ private:
+  /// Median splits halve the count, so the depth is at most log2(n) + 1 and the stack holds depth + 1 entries.
+  static constexpr int kMaxDepth = 128;
+  struct Node {
+    Aabb box;
+    int first = 0;  ///< leaf: first segment; inner: index of the right child (the left child is the next node)
+    int count = 0;  ///< leaf: number of segments (> 0); inner: 0
+  };
+  int stack_index(const Node& nd, bool left) const {
+    return left ? static_cast<int>(&nd - nodes_.data()) + 1 : nd.first;
+  }
+  int build(std::vector<int>& order, const std::vector<TreeSegment>& in, int lo, int hi);
+
+  std::vector<TreeSegment> segs_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace cf::geometry::detail
