@@ -57,31 +57,63 @@ std::string edge_name(std::size_t i, std::size_t n) {
   return "edge " + std::to_string(i) + "-" + std::to_string((i + 1) % n);
 }
 
-// First self-intersection of a ring as a message, "" when simple. O(n^2), fine for input validation.
+// Whether edges i < j of the ring conflict: adjacent edges (sharing a vertex) when they fold back onto each
+// other, others when they share a point. The message, or "".
+std::string edge_conflict(const std::vector<Eigen::Vector2d>& v, std::size_t i, std::size_t j) {
+  const std::size_t n = v.size();
+  const Eigen::Vector2d& a1 = v[i];
+  const Eigen::Vector2d& a2 = v[(i + 1) % n];
+  const Eigen::Vector2d& b1 = v[j];
+  const Eigen::Vector2d& b2 = v[(j + 1) % n];
+  const bool adjacent_next = j == i + 1;
+  const bool adjacent_wrap = i == 0 && j == n - 1;
+  if (adjacent_next || adjacent_wrap) {
+    // Adjacent edges share one vertex; they only conflict when they fold back onto each other.
+    const Eigen::Vector2d s = adjacent_next ? a2 : a1;
+    const Eigen::Vector2d a = adjacent_next ? a1 : a2;
+    const Eigen::Vector2d b = adjacent_next ? b2 : b1;
+    if (cross(a - s, b - s) == 0.0 && (a - s).dot(b - s) > 0.0)
+      return "polygon is self-intersecting: " + edge_name(i, n) + " folds back onto " + edge_name(j, n);
+    return "";
+  }
+  if (segments_intersect(a1, a2, b1, b2))
+    return "polygon is self-intersecting: " + edge_name(i, n) + " crosses " + edge_name(j, n);
+  return "";
+}
+
+// First self-intersection of a ring as a message (the conflicting edge pair (i, j), i < j, first in
+// lexicographic order), "" when simple. Only edges whose bounding boxes meet can conflict: they are paired by
+// a sort-and-sweep along x (O(n log n) plus the pairs whose x-ranges overlap, a few per edge on map shapes).
 std::string self_intersection(const std::vector<Eigen::Vector2d>& v) {
   const std::size_t n = v.size();
+  struct Box {
+    double lox, hix, loy, hiy;
+  };
+  std::vector<Box> box(n);
   for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const Eigen::Vector2d& a1 = v[i];
-      const Eigen::Vector2d& a2 = v[(i + 1) % n];
-      const Eigen::Vector2d& b1 = v[j];
-      const Eigen::Vector2d& b2 = v[(j + 1) % n];
-      const bool adjacent_next = j == i + 1;
-      const bool adjacent_wrap = i == 0 && j == n - 1;
-      if (adjacent_next || adjacent_wrap) {
-        // Adjacent edges share one vertex; they only conflict when they fold back onto each other.
-        const Eigen::Vector2d s = adjacent_next ? a2 : a1;
-        const Eigen::Vector2d a = adjacent_next ? a1 : a2;
-        const Eigen::Vector2d b = adjacent_next ? b2 : b1;
-        if (cross(a - s, b - s) == 0.0 && (a - s).dot(b - s) > 0.0)
-          return "polygon is self-intersecting: " + edge_name(i, n) + " folds back onto " + edge_name(j, n);
-        continue;
-      }
-      if (segments_intersect(a1, a2, b1, b2))
-        return "polygon is self-intersecting: " + edge_name(i, n) + " crosses " + edge_name(j, n);
+    const Eigen::Vector2d& a = v[i];
+    const Eigen::Vector2d& b = v[(i + 1) % n];
+    box[i] = {std::min(a.x(), b.x()), std::max(a.x(), b.x()), std::min(a.y(), b.y()), std::max(a.y(), b.y())};
+  }
+  std::vector<std::size_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) {
+    return box[x].lox < box[y].lox || (box[x].lox == box[y].lox && x < y);
+  });
+  std::size_t best_i = n, best_j = n;
+  std::string best;
+  for (std::size_t p = 0; p < n; ++p) {
+    const Box& bp = box[order[p]];
+    for (std::size_t q = p + 1; q < n && box[order[q]].lox <= bp.hix; ++q) {
+      const Box& bq = box[order[q]];
+      if (bq.loy > bp.hiy || bp.loy > bq.hiy) continue;
+      const std::size_t i = std::min(order[p], order[q]), j = std::max(order[p], order[q]);
+      if (i > best_i || (i == best_i && j >= best_j)) continue;
+      std::string why = edge_conflict(v, i, j);
+      if (!why.empty()) best_i = i, best_j = j, best = std::move(why);
     }
   }
-  return "";
+  return best;
 }
 
 double signed_area(const std::vector<Eigen::Vector2d>& v) {
