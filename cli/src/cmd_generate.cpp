@@ -19,6 +19,7 @@
 #include "cf/base/ordered_parallel.hpp"
 #include "cf/core/generate.hpp"
 #include "cf/core/instruction_library.hpp"
+#include "cf/core/scene_limits.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/rules/serialize.hpp"
 #include "bench2drive_inputs.hpp"
@@ -49,6 +50,7 @@ struct GenerateArgs {
   bool no_reference = false;
   bool all_classes = false;
   bool skip_invalid = false;
+  core::SceneLimits limits;
   bool quiet = false;
   bool json = false;
   std::string summary_json;
@@ -400,6 +402,11 @@ int run_generate(const GenerateArgs& a) {
           w.other_shard = true;
           return w;
         }
+        if (auto too_large = core::check_scene_limits(*item.scene, a.limits, item.file); !too_large.empty()) {
+          w.diagnostics = std::move(too_large);
+          w.skip_reason = "scene too large";
+          return w;
+        }
         w.tuples = gen.run(*item.scene);
         return w;
       },
@@ -426,7 +433,8 @@ int run_generate(const GenerateArgs& a) {
   if (converter_error) std::rethrow_exception(converter_error);
   progress.finish();
 
-  std::int64_t error_inputs = summary.scenes_skipped;  // native: every skipped scene file is invalid
+  const std::int64_t too_large = summary.skipped_by_reason.count("scene too large") ? summary.skipped_by_reason.at("scene too large") : 0;
+  std::int64_t error_inputs = summary.scenes_skipped - too_large;  // native: every other skipped scene file is invalid
   if (from_commonroad) {
     const auto& st = cr_conv->stats();
     for (const auto& [reason, n] : st.skipped) {
@@ -463,9 +471,13 @@ int run_generate(const GenerateArgs& a) {
 
   if ((input_errors && !a.skip_invalid) || converter_stopped) {
     out.abort();
-    std::cerr << "cfgen generate: " << error_inputs
-              << (from_commonroad ? " error(s) in the CommonRoad files" : from_logs ? " error(s) in the clips" : " invalid scene file(s)")
-              << "; nothing written"
+    std::cerr << "cfgen generate: ";
+    if (error_inputs > 0 || too_large == 0)
+      std::cerr << error_inputs
+                << (from_commonroad ? " error(s) in the CommonRoad files" : from_logs ? " error(s) in the clips" : " invalid scene file(s)")
+                << (too_large > 0 ? ", " : "");
+    if (too_large > 0) std::cerr << too_large << " scene(s) too large";
+    std::cerr << "; nothing written"
               << (converter_stopped ? " (--strict)" : " (use --skip-invalid to skip and count them)") << "\n";
     return 1;
   }
@@ -502,6 +514,18 @@ void add_generate_command(CLI::App& app, int& exit_code) {
                 "<why>\" as its activation");
   sub->add_flag("--skip-invalid", args->skip_invalid,
                 "Skip invalid scene files / bad log frames (reported and counted) instead of failing without output");
+  // Size limits (docs/performance.md, "Scaling (issue 17)"): a larger scene is refused like an invalid one.
+  sub->add_option("--max-drivable-vertices", args->limits.max_drivable_vertices,
+                  "Refuse a scene whose drivable rings have more vertices than this in all (0: no limit)")
+      ->capture_default_str();
+  sub->add_option("--max-polygon-vertices", args->limits.max_polygon_vertices,
+                  "Refuse a scene with a map ring or polyline (drivable ring, lane line, crosswalk, zone, stop line) of "
+                  "more vertices than this (0: no limit)")
+      ->capture_default_str();
+  sub->add_option("--max-lanes", args->limits.max_lanes, "Refuse a scene with more lanes than this (0: no limit)")
+      ->capture_default_str();
+  sub->add_option("--max-agents", args->limits.max_agents, "Refuse a scene with more agents than this (0: no limit)")
+      ->capture_default_str();
   sub->add_option("--summary-json", args->summary_json, "Also write the summary as JSON to this file");
   sub->add_flag("--json", args->json, "Print the summary as JSON on stdout");
   sub->add_flag("-q,--quiet", args->quiet, "No progress bar and no summary text");

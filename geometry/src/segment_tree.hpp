@@ -41,12 +41,17 @@ class SegmentTree {
       lim2 = l * l;
       return best == 0.0;
     };
-    int stack[kMaxDepth];
+    struct Entry {
+      int node;
+      double lower2;
+    };
+    Entry stack[kMaxDepth];
     int top = 0;
-    stack[top++] = 0;
+    stack[top++] = {0, lower2(nodes_.front().box)};
     while (top > 0) {
-      const Node& nd = nodes_[static_cast<std::size_t>(stack[--top])];
-      if (lower2(nd.box) > lim2) continue;
+      const Entry e = stack[--top];
+      if (e.lower2 > lim2) continue;
+      const Node& nd = nodes_[static_cast<std::size_t>(e.node)];
       if (nd.count > 0) {
         for (int k = nd.first; k < nd.first + nd.count; ++k) {
           const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
@@ -58,11 +63,11 @@ class SegmentTree {
       const int l = stack_index(nd, true), r = stack_index(nd, false);
       const double dl = lower2(nodes_[static_cast<std::size_t>(l)].box), dr = lower2(nodes_[static_cast<std::size_t>(r)].box);
       if (dl <= dr) {
-        stack[top++] = r;
-        stack[top++] = l;
+        if (dr <= lim2) stack[top++] = {r, dr};
+        if (dl <= lim2) stack[top++] = {l, dl};
       } else {
-        stack[top++] = l;
-        stack[top++] = r;
+        if (dl <= lim2) stack[top++] = {l, dl};
+        if (dr <= lim2) stack[top++] = {r, dr};
       }
     }
   }

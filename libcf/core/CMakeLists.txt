@@ -30,6 +30,7 @@ set(CF_CORE_PLANNER_SOURCES
 # --- Orchestration (Algorithm 1 end to end): owned by the coordinator.
 set(CF_CORE_GENERATE_SOURCES
   src/generate.cpp
+  src/scene_limits.cpp
 )
 
 # --- Audit (tuple reading, label re-derivation, threshold sweep) and eval (IAC-F1): docs/audit-eval-render.md.

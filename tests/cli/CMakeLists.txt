@@ -3,6 +3,7 @@ set(CF_CLI_TEST_SOURCES
   test_cmd_validate.cpp
   test_cmd_info.cpp
   test_cmd_generate.cpp
+  test_cmd_generate_limits.cpp
   test_cmd_generate_inputs.cpp
   test_cmd_audit.cpp
   test_cmd_audit_quality.cpp

@@ -26,6 +26,7 @@ set(CF_CORE_AUDIT_TESTS
 # --- Generator (Algorithm 1 end to end on examples/scenes, golden file).
 set(CF_CORE_GENERATE_TESTS
   test_generate.cpp
+  test_scene_limits.cpp
 )
 
 # --- Invariance of labels under rigid motions of the scene (issue 16): its own executable, so that a ctest
