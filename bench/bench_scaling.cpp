@@ -86,7 +86,8 @@ BENCHMARK(BM_DrivableIndex)
     ->Unit(benchmark::kMillisecond);
 
 /// The console reporter, plus the growth exponent of every family (name up to the first '/', and for
-/// BM_DrivableIndex the shape) printed at the end: slope of the least-squares line through (log n, log t).
+/// BM_DrivableIndex the shape) printed at the end: slope of the least-squares line through (log n, log t), t the
+/// CPU time per scene (steadier than wall time on a shared machine), over all sizes and over the upper half.
 class ExponentReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -101,28 +102,31 @@ class ExponentReporter : public benchmark::ConsoleReporter {
       if (const auto colon = rest.find(':'); colon != std::string::npos) rest = rest.substr(colon + 1);  // "vertices:N/..."
       const double n = std::stod(rest);
       if (const auto c = name.find("circle:"); c != std::string::npos) family += name[c + 7] == '1' ? " (circle)" : " (strip)";
-      points_[family].emplace_back(n, r.GetAdjustedRealTime());
+      points_[family].emplace_back(n, r.GetAdjustedCPUTime());
     }
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    std::printf("\nGrowth exponents (least-squares slope of log time vs log size):\n");
+    std::printf("\nGrowth exponents (least-squares slope of log CPU time vs log size; all sizes, upper half):\n");
     for (const auto& [family, pts] : points_) {
       if (pts.size() < 2) continue;
-      double sx = 0, sy = 0, sxx = 0, sxy = 0;
-      for (const auto& [n, t] : pts) {
-        const double x = std::log(n), y = std::log(std::max(t, 1e-12));
-        sx += x, sy += y, sxx += x * x, sxy += x * y;
-      }
-      const double k = static_cast<double>(pts.size());
-      const double slope = (k * sxy - sx * sy) / (k * sxx - sx * sx);
-      std::printf("  %-28s %5.2f  (%zu sizes, %g .. %g)\n", family.c_str(), slope, pts.size(), pts.front().first,
-                  pts.back().first);
+      const std::vector<std::pair<double, double>> upper(pts.begin() + static_cast<std::ptrdiff_t>(pts.size() / 2), pts.end());
+      std::printf("  %-28s %5.2f  %5.2f  (%zu sizes, %g .. %g)\n", family.c_str(), slope(pts), slope(upper), pts.size(),
+                  pts.front().first, pts.back().first);
     }
     std::fflush(stdout);
   }
 
  private:
+  static double slope(const std::vector<std::pair<double, double>>& pts) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [n, t] : pts) {
+      const double x = std::log(n), y = std::log(std::max(t, 1e-12));
+      sx += x, sy += y, sxx += x * x, sxy += x * y;
+    }
+    const double k = static_cast<double>(pts.size());
+    return (k * sxy - sx * sy) / (k * sxx - sx * sx);
+  }
   std::map<std::string, std::vector<std::pair<double, double>>> points_;
 };
 

@@ -7,6 +7,8 @@
 
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
+#include "cf/geometry/tolerance.hpp"
+#include "internal.hpp"
 #include "property.hpp"
 
 namespace cf::geometry {
@@ -207,6 +209,70 @@ TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
   }
   EXPECT_GT(exact, 80);
   EXPECT_GT(floored, 80);
+}
+
+// A large star-shaped polygon (radius 50..80 m around the origin, `n` vertices, a random radius each) with a
+// square hole: fine, spiky boundaries of the kind the issue-17 indexes are for.
+std::vector<PolygonWithHoles2> random_star(test::Rng& rng, int n) {
+  PolygonWithHoles2 pw;
+  for (int k = 0; k < n; ++k) {
+    const double a = 2.0 * 3.141592653589793 * k / n, r = rng.uniform(50.0, 80.0);
+    pw.outer.vertices.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  pw.holes.push_back(oriented(rect(-10, -10, 10, 10), false));
+  return {pw};
+}
+
+// Property (issue 17): on 4,000- and 20,000-vertex boundaries the clearance of boxes inside is exactly (bit for
+// bit) the minimum box-segment distance over every segment, and boxes poking out match the full brute force.
+TEST(DrivableProperty, LargeRandomPolygonsMatchBruteForceOnASample) {
+  test::Rng rng(0x5eed1704);
+  for (const int n : {4000, 20000}) {
+    const auto polys = random_star(rng, n);
+    const DrivableArea area(polys);
+    ASSERT_EQ(area.polygons().size(), 1u);
+    std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> segs;
+    auto add = [&](const Polygon2& r) {
+      for (std::size_t i = 0; i < r.vertices.size(); ++i) segs.emplace_back(r.vertices[i], r.vertices[(i + 1) % r.vertices.size()]);
+    };
+    add(area.polygons()[0].outer);
+    for (const auto& h : area.polygons()[0].holes) add(h);
+    int inside = 0, out = 0;
+    for (int c = 0; c < 160; ++c) {
+      const bool small = c % 4 == 0;  // small boxes anywhere (many straddle the boundary); others mid-ring
+      const double rad = small ? rng.uniform(0.0, 85.0) : rng.uniform(15.0, 45.0), th = rng.uniform(-3.2, 3.2);
+      const OrientedBox b{{rad * std::cos(th), rad * std::sin(th)}, rng.uniform(-3.2, 3.2),
+                          small ? rng.uniform(0.1, 0.4) : rng.uniform(0.5, 3.0), small ? rng.uniform(0.1, 0.3) : rng.uniform(0.3, 1.2)};
+      SCOPED_TRACE("n " + std::to_string(n) + " box " + repr(b));
+      const double v = area.inset_clearance(b);
+      const detail::BoxFrame fr(b);
+      double d2 = 1e300;
+      for (const auto& [sa, sb] : segs) {
+        const Eigen::Vector2d ra = sa - b.center, rb = sb - b.center;
+        d2 = std::min(d2, detail::local_segment_rect_distance2({ra.dot(fr.ax), ra.dot(fr.ay)}, {rb.dot(fr.ax), rb.dot(fr.ay)},
+                                                               b.half_length_m, b.half_width_m));
+      }
+      if (contains(polys[0], b.center) && d2 > 0.0) {
+        bool ring_inside = false;
+        for (const auto& h : area.polygons()[0].holes)
+          ring_inside = ring_inside || (std::abs((h.vertices[0] - b.center).dot(fr.ax)) <= b.half_length_m &&
+                                        std::abs((h.vertices[0] - b.center).dot(fr.ay)) <= b.half_width_m);
+        if (!ring_inside) {
+          ++inside;
+          EXPECT_EQ(v, std::sqrt(d2));
+          continue;
+        }
+      }
+      if (!small) continue;  // the sample brute force is run on the small boxes only (cost)
+      ++out;
+      const double ref = brute_inset(polys, b);
+      // A boundary entering the box between samples (spikes thinner than the sample step) is -kCoincident_m.
+      if (ref == 0.0) EXPECT_TRUE(v == 0.0 || v == -tolerance::kCoincident_m) << v;
+      else EXPECT_NEAR(v, ref, 1e-12);
+    }
+    EXPECT_GT(inside, 60) << n;
+    EXPECT_GT(out, 15) << n;
+  }
 }
 
 }  // namespace
