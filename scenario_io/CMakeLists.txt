@@ -4,6 +4,7 @@ set(CF_IO_NATIVE_SOURCES
   src/json_locator.cpp
   src/native_file.cpp
   src/native_json.cpp
+  src/native_map.cpp
   src/native_scene_reader.cpp
   src/native_scene_writer.cpp
   src/native_trajectory.cpp

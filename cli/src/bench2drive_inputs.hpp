@@ -25,6 +25,7 @@ struct Bench2DriveArgs {
   bool allow_partial = false;
   bool strict = false;
   bool verbose = false;
+  bool shared_map = false;  ///< convert only: write each town once (<town>.map.json), scenes referencing it
 };
 
 /// Adds --map, --routes, --every, --map-radius, --allow-partial, --strict and -v (the clip option itself is
@@ -67,8 +68,10 @@ inline std::vector<std::string> expand_bench2drive_clips(const std::vector<std::
 }
 
 /// A converter with the options, maps (parsed once per town) and routes of `a`; nullptr after printing
-/// the diagnostics of a map or routes file that cannot be read.
-inline std::unique_ptr<cf::io::Bench2DriveConverter> make_bench2drive_converter(const Bench2DriveArgs& a) {
+/// the diagnostics of a map or routes file that cannot be read. `town_maps`, when given, receives each
+/// town's name (the map file's stem) and map as handed to the converter.
+inline std::unique_ptr<cf::io::Bench2DriveConverter> make_bench2drive_converter(
+    const Bench2DriveArgs& a, std::vector<std::pair<std::string, cf::scene::Map>>* town_maps = nullptr) {
   namespace fs = std::filesystem;
   cf::io::Bench2DriveOptions opt;
   opt.every_n_frames = a.every;
@@ -87,6 +90,7 @@ inline std::unique_ptr<cf::io::Bench2DriveConverter> make_bench2drive_converter(
     cf::scene::Map map = std::move(loaded.value().converted.map);
     const std::string town = fs::path(m).stem().string();
     if (map.name.empty()) map.name = town;
+    if (town_maps) town_maps->emplace_back(town, map);
     conv->add_map(town, std::move(map));
   }
   if (!a.routes.empty()) {

@@ -2,6 +2,7 @@
 // `cfgen convert --commonroad FILE... -o DIR`: CommonRoad scenarios -> DIR/<file stem>/<ego>_<step>.json.
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -10,6 +11,7 @@
 #include "cf/base/atomic_file.hpp"
 #include "cf/base/output_lock.hpp"
 #include "cf/io/bench2drive.hpp"
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "bench2drive_inputs.hpp"
 #include "commands.hpp"
@@ -100,7 +102,8 @@ int run(const ConvertArgs& a) {
   auto on_diag = [&](const cf::Diagnostic& d) {
     if (d.severity == cf::Severity::kError || b.verbose) std::cerr << cf::format_diagnostic(d) << "\n";
   };
-  auto conv_ptr = make_bench2drive_converter(b);
+  std::vector<std::pair<std::string, cf::scene::Map>> town_maps;
+  auto conv_ptr = make_bench2drive_converter(b, b.shared_map ? &town_maps : nullptr);
   if (!conv_ptr) return 1;
   cf::io::Bench2DriveConverter& conv = *conv_ptr;
 
@@ -125,13 +128,31 @@ int run(const ConvertArgs& a) {
   cf::remove_stale_temporaries(a.out_dir, [](const std::string& t) {
     return t.size() > 5 && t.compare(t.size() - 5, 5, ".json") == 0;
   });
+  // --shared-map: each town once as <town>.map.json; a scene whose map is a crop of it references it.
+  struct SharedTown {
+    cf::io::MapSelector selector;
+    cf::io::MapReference ref;
+  };
+  std::map<std::string, SharedTown> shared;  // by map name
+  for (auto& [town, map] : town_maps) {
+    const std::string text = cf::io::write_map_json(map);
+    cf::io::MapReference ref{town + std::string(cf::io::kMapFileSuffix), cf::io::map_digest(text)};
+    cf::write_file_atomic((fs::path(a.out_dir) / ref.path).string(), text);
+    const std::string name = map.name;
+    shared.emplace(name, SharedTown{cf::io::MapSelector(std::move(map)), std::move(ref)});
+  }
+  auto scene_text = [&](const cf::scene::Scene& s) {
+    if (auto it = shared.find(s.map.name); it != shared.end())
+      if (auto text = cf::io::write_scene_json_referencing(s, it->second.selector, it->second.ref)) return std::move(text).value();
+    return cf::io::write_scene_json(s);  // no town map (or not a crop of it): embedded
+  };
   bool stopped = false;
   std::int64_t clip_failures = 0;
   for (const auto& clip : clips) {
     const bool ok = conv.convert_clip(
         clip,
         [&](cf::scene::Scene&& s) {
-          cf::write_file_atomic((fs::path(a.out_dir) / (s.id + ".json")).string(), cf::io::write_scene_json(s));
+          cf::write_file_atomic((fs::path(a.out_dir) / (s.id + ".json")).string(), scene_text(s));
           return true;
         },
         on_diag);
@@ -189,6 +210,9 @@ void add_convert_command(CLI::App& app, int& exit_code) {
   add_bench2drive_options(cmd, a->b2d);
   add_commonroad_options(cmd, a->cr, false);
   cmd->add_option("-o,--output", a->out_dir, "Output folder for the scene files")->required();
+  cmd->add_flag("--shared-map", a->b2d.shared_map,
+                "Bench2Drive: write each --map town once as <town>.map.json and scenes that reference it (by path and "
+                "SHA-256) with their crop as a selection, instead of embedding the crop in every scene (docs/scene-format.md)");
   cmd->add_flag("--json", a->json, "Print the summary as JSON");
   cmd->callback([a, cmd, &exit_code] {
     if (a->b2d.clips.empty() && a->cr.files.empty()) {

@@ -19,6 +19,7 @@
 #include "cf/base/ordered_parallel.hpp"
 #include "cf/core/generate.hpp"
 #include "cf/core/instruction_library.hpp"
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/rules/serialize.hpp"
 #include "bench2drive_inputs.hpp"
@@ -206,7 +207,7 @@ int run_generate(const GenerateArgs& a) {
       std::cerr << "cfgen generate: no inputs: give scene files/directories, --bench2drive CLIP... or --commonroad FILE...\n";
       return 1;
     }
-    in = expand_inputs(a.inputs, {".json"});
+    in = expand_inputs(a.inputs, {".json"}, {std::string(io::kMapFileSuffix)});
     for (const auto& m : in.missing) std::cerr << m << ": error: no such file or directory\n";
     if (!in.missing.empty()) return 1;
     if (in.files.empty()) {

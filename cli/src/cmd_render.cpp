@@ -98,7 +98,7 @@ int run_render(const RenderArgs& a) {
   }
 
   // Contact sheet: the first N scene files of the directory (sorted by path).
-  const ExpandedInputs in = expand_inputs({a.scene}, {".json"});
+  const ExpandedInputs in = expand_inputs({a.scene}, {".json"}, {std::string(io::kMapFileSuffix)});
   if (!in.missing.empty()) {
     std::cerr << a.scene << ": error: no such file or directory\n";
     return 1;

@@ -5,11 +5,13 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "cf/base/atomic_file.hpp"
 #include "cf/core/generate.hpp"
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/synth/synth.hpp"
 #include "commands.hpp"
@@ -26,6 +28,7 @@ struct SynthArgs {
   synth::SynthOptions opt;
   bool no_pedestrians = false;
   bool no_cyclists = false;
+  bool embed_map = false;
   bool quiet = false;
   bool json = false;
 };
@@ -79,16 +82,43 @@ int run_synth(SynthArgs& a) {
   Progress progress("synth", o.scenes, !a.quiet && !a.json);
   const auto start = std::chrono::steady_clock::now();
   std::int64_t done = 0;
+  // Shared map (default): the whole network once as <net>.map.json, every scene referencing it.
+  std::optional<io::MapSelector> selector;
+  io::MapReference map_ref;
+  o.on_network_map = [&](const scene::Map& network) {
+    if (a.embed_map) return;
+    const std::string text = io::write_map_json(network);
+    map_ref.path = network.name + std::string(io::kMapFileSuffix);
+    map_ref.sha256 = io::map_digest(text);
+    const std::string path = (std::filesystem::path(a.output) / map_ref.path).string();
+    write_file_atomic(path, text);
+    written.push_back(path);
+    selector.emplace(network);
+  };
+  auto invalid = [](const std::string& what, const std::vector<Diagnostic>& ds) {
+    std::string msg = what;
+    for (const auto& d : ds) msg += "\n  " + format_diagnostic(d);
+    return std::runtime_error(msg);
+  };
   auto sink = [&](scene::Scene&& s) {
-    const std::string text = io::write_scene_json(s);
-    // What is written must read back as a valid scene (what `cfgen validate` checks).
-    auto back = io::read_scene_json(text, s.id + ".json");
-    if (!back) {
-      std::string msg = "synthesised scene " + s.id + " is not valid:";
-      for (const auto& d : back.diagnostics()) msg += "\n  " + format_diagnostic(d);
-      throw std::runtime_error(msg);
-    }
     const std::string path = (std::filesystem::path(a.output) / (s.id + ".json")).string();
+    const std::string embedded = io::write_scene_json(s);
+    std::string text = embedded;
+    if (selector) {
+      auto referencing = io::write_scene_json_referencing(s, *selector, map_ref);
+      if (!referencing) throw invalid("synthesised scene " + s.id + " cannot reference the network map:", referencing.diagnostics());
+      text = std::move(referencing).value();
+    }
+    // What is written must read back as a valid scene (what `cfgen validate` checks), and the reference form
+    // as the very scene the embedded form gives (so the labels cannot differ).
+    auto back = io::read_scene_json(text, path);
+    if (!back) throw invalid("synthesised scene " + s.id + " is not valid:", back.diagnostics());
+    if (selector) {
+      auto direct = io::read_scene_json(embedded, path);
+      if (!direct) throw invalid("synthesised scene " + s.id + " is not valid:", direct.diagnostics());
+      if (io::write_scene_json(*direct) != io::write_scene_json(*back))
+        throw std::runtime_error("synthesised scene " + s.id + ": the map reference does not reproduce the embedded map");
+    }
     write_file_atomic(path, text);
     written.push_back(path);
     if (gen) {
@@ -167,7 +197,7 @@ void add_synth_command(CLI::App& app, int& exit_code) {
       "Synthesise scenes with SUMO (in-process libsumo): generated grid/spider networks, a .net.xml or an OpenDRIVE "
       "map; random vehicles, cyclists and pedestrians; one native scene per ego and decision time (docs/sumo.md).");
   sub->add_option("--net", a->net, "grid | spider | FILE.net.xml | FILE.xodr")->required();
-  sub->add_option("-o,--output", a->output, "Output directory for the scene files (<scene id>.json)")->required();
+  sub->add_option("-o,--output", a->output, "Output directory for the scene files (<scene id>.json) and the network map (<net>.map.json)")->required();
   sub->add_option("--seed", a->opt.seed, "Seed of network, demand, simulation and ego choice (output is identical per seed)")
       ->capture_default_str();
   sub->add_option("--scenes", a->opt.scenes, "Number of scenes to produce")->capture_default_str();
@@ -185,6 +215,9 @@ void add_synth_command(CLI::App& app, int& exit_code) {
   sub->add_option("--radius", a->opt.crop_radius_m, "Map crop radius around the ego (m)")->capture_default_str();
   sub->add_flag("--no-pedestrians", a->no_pedestrians, "No pedestrian demand");
   sub->add_flag("--no-cyclists", a->no_cyclists, "No cyclist demand");
+  sub->add_flag("--embed-map", a->embed_map,
+                "Embed each scene's map crop in its file instead of writing the network once as <net>.map.json and "
+                "scenes that reference it (docs/scene-format.md, \"Shared maps\")");
   sub->add_option("--then-generate", a->then_generate,
                   "Also run the generator on every scene and write tuples to this JSONL file (as `cfgen generate`)");
   sub->add_flag("--all-classes", a->all_classes,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cf/io/native_file.hpp"
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/io/native_trajectory.hpp"
 #include "commands.hpp"
@@ -17,7 +18,7 @@ namespace {
 
 struct FileReport {
   std::string path;
-  std::string format;  ///< "cfgen.scene", "cfgen.trajectory", or "" when unreadable
+  std::string format;  ///< "cfgen.scene", "cfgen.map", "cfgen.trajectory", or "" when unreadable
   std::string id;      ///< scene id when valid
   std::vector<cf::Diagnostic> diagnostics;
   bool valid = false;
@@ -64,6 +65,12 @@ void check(FileReport& r) {
     const auto t = cf::io::read_trajectory_json(*text, r.path);
     r.valid = t.ok();
     r.diagnostics = t.diagnostics();
+    return;
+  }
+  if (r.format == "cfgen.map") {  // a shared map document (docs/scene-format.md, "Shared maps")
+    const auto m = cf::io::read_map_json(*text, r.path);
+    r.valid = m.ok();
+    r.diagnostics = m.diagnostics();
     return;
   }
   const auto s = cf::io::read_scene_json(*text, r.path);

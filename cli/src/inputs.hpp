@@ -19,7 +19,10 @@ inline bool has_extension(const std::string& name, const std::vector<std::string
   return false;
 }
 
-inline ExpandedInputs expand_inputs(const std::vector<std::string>& args, const std::vector<std::string>& extensions) {
+/// Files found in directories whose names end in one of `excluded` are left out (e.g. shared map documents,
+/// `*.map.json`, among scene files); files given by name are always taken.
+inline ExpandedInputs expand_inputs(const std::vector<std::string>& args, const std::vector<std::string>& extensions,
+                                    const std::vector<std::string>& excluded = {}) {
   namespace fs = std::filesystem;
   ExpandedInputs out;
   for (const auto& a : args) {
@@ -27,7 +30,8 @@ inline ExpandedInputs expand_inputs(const std::vector<std::string>& args, const 
     if (fs::is_directory(a, ec)) {
       std::vector<std::string> found;
       for (auto it = fs::recursive_directory_iterator(a, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
-        if (it->is_regular_file() && has_extension(it->path().filename().string(), extensions))
+        if (it->is_regular_file() && has_extension(it->path().filename().string(), extensions) &&
+            !has_extension(it->path().filename().string(), excluded))
           found.push_back(it->path().string());
       std::sort(found.begin(), found.end());
       out.files.insert(out.files.end(), found.begin(), found.end());

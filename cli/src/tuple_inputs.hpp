@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "cf/core/audit.hpp"
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/render/render.hpp"
 #include "cf/rules/serialize.hpp"
@@ -89,7 +90,7 @@ struct SceneIndex {
 };
 
 inline bool load_scene_dir(const std::string& dir, const std::set<std::string>& wanted, SceneIndex& out) {
-  const ExpandedInputs in = expand_inputs({dir}, {".json"});
+  const ExpandedInputs in = expand_inputs({dir}, {".json"}, {std::string(io::kMapFileSuffix)});
   if (!in.missing.empty()) {
     std::cerr << dir << ": error: no such file or directory\n";
     return false;

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <mutex>
 #include <stdexcept>
 
 #include "cf/geometry/buckets.hpp"
@@ -28,21 +31,90 @@ bool same_polygons(const std::vector<cf::PolygonWithHoles2>& a, const std::vecto
   return true;
 }
 
-/// The drivable area of `polygons`, reused from the previous call on this thread when the polygons are equal
-/// vertex for vertex (DrivableArea is immutable after construction and a pure function of its input, so the
-/// reuse cannot change a result). A construction that throws leaves the memo as it was.
-std::shared_ptr<const cf::geometry::DrivableArea> shared_drivable(const std::vector<cf::PolygonWithHoles2>& polygons) {
-  struct Memo {
+std::uint64_t polygons_hash(const std::vector<cf::PolygonWithHoles2>& polygons) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the coordinates' bytes, one separator per ring
+  auto ring = [&](const cf::Polygon2& r) {
+    for (const auto& v : r.vertices)
+      for (double c : {v.x(), v.y()}) {
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &c, sizeof bits);
+        h = (h ^ bits) * 1099511628211ull;
+      }
+    h = (h ^ 0x9e3779b97f4a7c15ull) * 1099511628211ull;
+  };
+  for (const auto& p : polygons) {
+    ring(p.outer);
+    for (const auto& r : p.holes) ring(r);
+    h = (h ^ 0x51afd7ed558ccd1bull) * 1099511628211ull;
+  }
+  return h;
+}
+
+std::size_t vertex_count(const std::vector<cf::PolygonWithHoles2>& polygons) {
+  std::size_t n = 0;
+  for (const auto& p : polygons) {
+    n += p.outer.vertices.size();
+    for (const auto& r : p.holes) n += r.vertices.size();
+  }
+  return n;
+}
+
+/// Drivable areas by their polygons, shared by every scene and thread (scenes cut from one map, consecutive
+/// frames of a log and repeated crops give equal polygons): DrivableArea is immutable after construction and a
+/// pure function of its input, so reuse cannot change a result. Bounded: at most kMaxEntries areas built from
+/// at most kMaxVertices input vertices in all; the least recently used go first. A key is the polygons
+/// themselves (compared vertex for vertex on a hash match), never only their hash.
+class DrivableCache {
+ public:
+  static constexpr std::size_t kMaxEntries = 32;
+  static constexpr std::size_t kMaxVertices = 4'000'000;
+
+  std::shared_ptr<const cf::geometry::DrivableArea> get(const std::vector<cf::PolygonWithHoles2>& polygons) {
+    const std::uint64_t h = polygons_hash(polygons);
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      for (auto& e : entries_)
+        if (e.hash == h && same_polygons(e.key, polygons)) {
+          e.last_use = ++clock_;
+          return e.area;
+        }
+    }
+    // Built outside the lock (a construction that throws leaves the cache as it was).
+    auto area = std::make_shared<const cf::geometry::DrivableArea>(polygons);
+    const std::size_t n = vertex_count(polygons);
+    if (n > kMaxVertices) return area;
+    std::lock_guard<std::mutex> lk(mu_);
+    for (auto& e : entries_)
+      if (e.hash == h && same_polygons(e.key, polygons)) return e.area;  // another thread built it meanwhile
+    while (!entries_.empty() && (entries_.size() >= kMaxEntries || vertices_ + n > kMaxVertices)) {
+      auto lru = std::min_element(entries_.begin(), entries_.end(),
+                                  [](const Entry& a, const Entry& b) { return a.last_use < b.last_use; });
+      vertices_ -= lru->vertices;
+      entries_.erase(lru);
+    }
+    entries_.push_back(Entry{h, polygons, area, n, ++clock_});
+    vertices_ += n;
+    return area;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t hash = 0;
     std::vector<cf::PolygonWithHoles2> key;
     std::shared_ptr<const cf::geometry::DrivableArea> area;
+    std::size_t vertices = 0;
+    std::uint64_t last_use = 0;
   };
-  thread_local Memo memo;
-  if (!memo.area || !same_polygons(memo.key, polygons)) {
-    auto area = std::make_shared<const cf::geometry::DrivableArea>(polygons);
-    memo.key = polygons;
-    memo.area = std::move(area);
-  }
-  return memo.area;
+  std::mutex mu_;
+  std::vector<Entry> entries_;
+  std::size_t vertices_ = 0;
+  std::uint64_t clock_ = 0;
+};
+
+/// The drivable area of `polygons`, from the process-wide cache.
+std::shared_ptr<const cf::geometry::DrivableArea> shared_drivable(const std::vector<cf::PolygonWithHoles2>& polygons) {
+  static DrivableCache cache;
+  return cache.get(polygons);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 
 #include "cf/base/diagnostic.hpp"
 #include "cf/base/pose.hpp"
+#include "cf/scene/scene.hpp"
 
 namespace cf::io::detail {
 
@@ -28,6 +29,7 @@ class Collector {
   /// Records an error at the value `pointer` (or at its key when `at_key`).
   void error(const std::string& pointer, std::string message, bool at_key = false);
   bool has_errors() const { return !pending_.empty(); }
+  std::size_t error_count() const { return pending_.size(); }
   /// Positioned, sorted and capped diagnostics.
   std::vector<Diagnostic> finish() const;
 
@@ -101,6 +103,8 @@ double normalise_yaw(double yaw_rad);
 std::string pretty(const nlohmann::ordered_json& j);
 
 nlohmann::ordered_json point_json(const Eigen::Vector2d& p);
+/// The members of an embedded map, in the writer's order (native_scene_writer.cpp).
+nlohmann::ordered_json map_json(const cf::scene::Map& m);
 nlohmann::ordered_json pose_json(const Pose2& p);
 
 }  // namespace cf::io::detail

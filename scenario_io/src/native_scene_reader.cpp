@@ -1,9 +1,11 @@
 // Reader of the native scene format (docs/scene-format.md). The walk records every problem and keeps going
 // with fallbacks; only a document without problems becomes a Scene.
 #include <algorithm>
+#include <filesystem>
 #include <set>
 
 #include "cf/io/native_file.hpp"
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "native_json.hpp"
 
@@ -100,19 +102,29 @@ struct Reference {
 
 class SceneReader {
  public:
-  explicit SceneReader(Collector& c) : c_(c) {}
+  /// `file_name`: the scene file's path (a referenced map's relative path is resolved against its directory).
+  SceneReader(Collector& c, std::string file_name) : c_(c), file_(std::move(file_name)) {}
+
+  /// Diagnostics of a referenced map document (they name that file, not the scene).
+  const std::vector<Diagnostic>& map_file_diagnostics() const { return map_file_diagnostics_; }
+
+  /// A `cfgen.map` document (the root object).
+  sc::Map read_map_document(const Json& root) {
+    sc::Map map;
+    if (!c_.object(root, "", "MapDocument")) return map;
+    check_format(root, "cfgen.map");
+    read_map(root, "", map, "MapDocument");
+    resolve_references();
+    sc::Scene holder;
+    holder.map = std::move(map);
+    sc::sort_by_id(holder);
+    return std::move(holder.map);
+  }
 
   sc::Scene read(const Json& root) {
     sc::Scene s;
     if (!c_.object(root, "", "Scene")) return s;
-    if (const Json* f = Collector::member(root, "format")) {
-      if (auto v = c_.string(*f, "/format"); v && *v != "cfgen.scene")
-        c_.error("/format", "expected \"cfgen.scene\", got " + Json(*v).dump());
-    }
-    if (const Json* v = Collector::member(root, "version")) {
-      if (auto n = c_.integer(*v, "/version"); n && *n != 1)
-        c_.error("/version", "unsupported version " + std::to_string(*n) + " (this reader supports version 1)");
-    }
+    check_format(root, "cfgen.scene");
     s.id = c_.string_or(root, "", "id", "");
     if (Collector::member(root, "id") && root["id"].is_string() && s.id.empty()) c_.error("/id", "id must not be empty");
     s.source = c_.string_or(root, "", "source", "native");
@@ -120,7 +132,12 @@ class SceneReader {
     if (const Json* m = Collector::member(root, "meta")) read_meta(*m, s.meta);
     if (const Json* e = Collector::member(root, "ego")) read_ego(*e, "/ego", s.ego);
     if (const Json* r = Collector::member(root, "route")) read_route(*r, "/route", s.route);
-    if (const Json* m = Collector::member(root, "map")) read_map(*m, "/map", s.map);
+    if (const Json* m = Collector::member(root, "map")) {
+      if (Collector::member(*m, "ref"))
+        read_map_reference(*m, "/map", s.map);
+      else
+        read_map(*m, "/map", s.map, "Map");
+    }
     if (const Json* a = Collector::member(root, "agents")) read_agents(*a, "/agents", s);
     if (const Json* a = Collector::member(root, "sensors")) read_sensors(*a, "/sensors", s.sensors);
     resolve_references();
@@ -129,6 +146,17 @@ class SceneReader {
   }
 
  private:
+  void check_format(const Json& root, const char* format) {
+    if (const Json* f = Collector::member(root, "format")) {
+      if (auto v = c_.string(*f, "/format"); v && *v != format)
+        c_.error("/format", std::string("expected \"") + format + "\", got " + Json(*v).dump());
+    }
+    if (const Json* v = Collector::member(root, "version")) {
+      if (auto n = c_.integer(*v, "/version"); n && *n != 1)
+        c_.error("/version", "unsupported version " + std::to_string(*n) + " (this reader supports version 1)");
+    }
+  }
+
   void read_meta(const Json& j, std::map<std::string, std::string>& meta) {
     if (!j.is_object()) {
       c_.error("/meta", std::string("expected object, got ") + j.type_name());
@@ -327,8 +355,8 @@ class SceneReader {
     for (std::size_t k = 0; k < a->size(); ++k) read_item((*a)[k], child(child(ptr, key), k));
   }
 
-  void read_map(const Json& j, const std::string& ptr, sc::Map& map) {
-    if (!c_.object(j, ptr, "Map")) return;
+  void read_map(const Json& j, const std::string& ptr, sc::Map& map, const char* type) {
+    if (!c_.object(j, ptr, type)) return;
     map.name = c_.string_or(j, ptr, "name", "");
     each(j, ptr, "lanes", [&](const Json& e, const std::string& p) {
       sc::Lane lane;
@@ -389,24 +417,133 @@ class SceneReader {
       sc::Signal sig;
       sig.id = c_.string_or(e, p, "id", "");
       if (Collector::member(e, "id") && e["id"].is_string()) register_id(c_, signal_ids_, sig.id, p, "signal");
-      std::vector<std::optional<std::int64_t>> times;
-      each(e, p, "states", [&](const Json& s, const std::string& sp) {
-        if (!c_.object(s, sp, "SignalPhase")) return;
-        sc::Signal::Phase ph;
-        std::optional<std::int64_t> t;
-        if (const Json* tj = Collector::member(s, "t_us")) t = c_.integer(*tj, child(sp, "t_us"));
-        ph.t_us = t.value_or(0);
-        ph.state = enum_member<sc::SignalState>(c_, s, sp, "state", sc::signal_state_from_string, kSignalStates,
-                                                "signal state")
-                       .value_or(sc::SignalState::kUnknown);
-        times.push_back(t);
-        sig.states.push_back(ph);
-      });
-      check_increasing(times, [&](std::size_t k) { return child(child(child(p, "states"), k), "t_us"); });
+      sig.states = read_phases(e, p);
       lane_list(e, p, "controlled_lanes", sig.controlled_lanes);
       if (const Json* g = Collector::member(e, "position")) sig.position = c_.pose(*g, child(p, "position"));
       map.signals.push_back(std::move(sig));
     });
+  }
+
+  // The "states" member of a signal (or of a scene's signal_states entry): phases with increasing times.
+  std::vector<sc::Signal::Phase> read_phases(const Json& e, const std::string& p) {
+    std::vector<sc::Signal::Phase> phases;
+    std::vector<std::optional<std::int64_t>> times;
+    each(e, p, "states", [&](const Json& s, const std::string& sp) {
+      if (!c_.object(s, sp, "SignalPhase")) return;
+      sc::Signal::Phase ph;
+      std::optional<std::int64_t> t;
+      if (const Json* tj = Collector::member(s, "t_us")) t = c_.integer(*tj, child(sp, "t_us"));
+      ph.t_us = t.value_or(0);
+      ph.state = enum_member<sc::SignalState>(c_, s, sp, "state", sc::signal_state_from_string, kSignalStates,
+                                              "signal state")
+                     .value_or(sc::SignalState::kUnknown);
+      times.push_back(t);
+      phases.push_back(ph);
+    });
+    check_increasing(times, [&](std::size_t k) { return child(child(child(p, "states"), k), "t_us"); });
+    return phases;
+  }
+
+  // An id list of a selection: strings, no duplicates.
+  std::optional<std::vector<std::string>> id_selection(const Json& sel, const std::string& ptr, const char* key) {
+    const Json* m = Collector::member(sel, key);
+    if (!m) return std::nullopt;
+    const std::string p = child(ptr, key);
+    std::vector<std::string> ids = c_.string_array(*m, p);
+    std::set<std::string> seen;
+    if (m->is_array())
+      for (std::size_t k = 0; k < m->size(); ++k)
+        if ((*m)[k].is_string() && !seen.insert((*m)[k].get<std::string>()).second)
+          c_.error(child(p, k), "selected twice: " + (*m)[k].dump());
+    return ids;
+  }
+
+  MapSelection read_selection(const Json& j, const std::string& ptr) {
+    MapSelection sel;
+    if (!c_.object(j, ptr, "MapSelection")) return sel;
+    sel.lanes = id_selection(j, ptr, "lanes");
+    sel.zones = id_selection(j, ptr, "zones");
+    sel.crosswalks = id_selection(j, ptr, "crosswalks");
+    sel.stop_lines = id_selection(j, ptr, "stop_lines");
+    sel.signals = id_selection(j, ptr, "signals");
+    if (const Json* d = Collector::member(j, "drivable"); d && c_.array(*d, child(ptr, "drivable"))) {
+      sel.drivable.emplace();
+      std::set<std::int64_t> seen;
+      for (std::size_t k = 0; k < d->size(); ++k) {
+        const std::string p = child(child(ptr, "drivable"), k);
+        const auto i = c_.integer((*d)[k], p);
+        if (!i) continue;
+        if (*i < 0) c_.error(p, "a drivable index must be >= 0, got " + std::to_string(*i));
+        else if (!seen.insert(*i).second) c_.error(p, "drivable polygon " + std::to_string(*i) + " selected twice");
+        else sel.drivable->push_back(static_cast<std::size_t>(*i));
+      }
+    }
+    return sel;
+  }
+
+  // The reference form of a scene's map (docs/scene-format.md, "Shared maps"): the map document is loaded
+  // through the process-wide cache, its digest checked, and the selection materialised.
+  void read_map_reference(const Json& j, const std::string& ptr, sc::Map& map) {
+    if (!c_.object(j, ptr, "MapReference")) return;
+    const std::size_t errors_before = c_.error_count();
+    SceneMapReference ref;
+    const std::string rp = child(ptr, "ref");
+    const Json& r = j["ref"];
+    if (!c_.object(r, rp, "MapFile")) return;
+    ref.file.path = c_.string_or(r, rp, "path", "");
+    ref.file.sha256 = c_.string_or(r, rp, "sha256", "");
+    if (Collector::member(r, "path") && r["path"].is_string() && ref.file.path.empty())
+      c_.error(child(rp, "path"), "the map path must not be empty");
+    if (Collector::member(r, "sha256") && r["sha256"].is_string()) {
+      const bool hex = ref.file.sha256.size() == 64 &&
+                       std::all_of(ref.file.sha256.begin(), ref.file.sha256.end(),
+                                   [](char ch) { return (ch >= '0' && ch <= '9') || (ch >= 'a' && ch <= 'f'); });
+      if (!hex) c_.error(child(rp, "sha256"), "expected 64 lowercase hex digits (the SHA-256 of the map file)");
+    }
+    if (const Json* s = Collector::member(j, "select")) ref.select = read_selection(*s, child(ptr, "select"));
+    each(j, ptr, "signal_states", [&](const Json& e, const std::string& p) {
+      if (!c_.object(e, p, "SignalStates")) return;
+      std::string id = c_.string_or(e, p, "id", "");
+      ref.select.signal_states.emplace_back(std::move(id), read_phases(e, p));
+    });
+    map_unknown_ = true;  // until the map is materialised: references into it cannot be checked
+    if (c_.error_count() != errors_before) return;
+
+    namespace fs = std::filesystem;
+    fs::path path(ref.file.path);
+    if (path.is_relative()) path = fs::path(file_).parent_path() / path;
+    const std::string shown = path.lexically_normal().string();
+    auto loaded = MapCache::global().load(shown);
+    if (!loaded) {
+      const auto& ds = loaded.diagnostics();
+      if (ds.size() == 1 && ds.front().line == 0 && ds.front().field.empty()) {
+        c_.error(child(rp, "path"), "cannot read the referenced map " + Json(shown).dump() + ": " +
+                                        ds.front().message.substr(ds.front().message.rfind(": ") == std::string::npos
+                                                                      ? 0
+                                                                      : ds.front().message.rfind(": ") + 2));
+      } else {
+        c_.error(child(rp, "path"), "the referenced map " + Json(shown).dump() + " is invalid (" +
+                                        std::to_string(ds.size()) + " problem(s), listed with that file's name)");
+        map_file_diagnostics_ = ds;
+      }
+      return;
+    }
+    const SharedMap& shared = **loaded;
+    if (shared.sha256 != ref.file.sha256) {
+      c_.error(child(rp, "sha256"), "digest mismatch: the map file " + Json(shown).dump() + " has sha256 " +
+                                        shared.sha256 + ", the scene expects " + ref.file.sha256 +
+                                        " (the map changed after the scene was written)");
+      return;
+    }
+    auto m = materialize_map(shared.map, ref.select, ptr);
+    if (!m) {
+      for (const auto& d : m.diagnostics()) c_.error(d.field, d.message);
+      return;
+    }
+    map = std::move(m).value();
+    map_unknown_ = false;
+    for (const auto& lane : map.lanes) lane_ids_.emplace(lane.id, ptr);
+    for (const auto& sig : map.signals) signal_ids_.emplace(sig.id, ptr);
   }
 
   void read_agents(const Json& j, const std::string& ptr, sc::Scene& s) {
@@ -473,6 +610,7 @@ class SceneReader {
   }
 
   void resolve_references() {
+    if (map_unknown_) return;  // the referenced map could not be read (reported): no lane or signal is known
     for (const auto& r : lane_refs_)
       if (!lane_ids_.count(r.id)) c_.error(r.pointer, "unknown lane " + Json(r.id).dump());
     for (const auto& r : signal_refs_)
@@ -480,6 +618,9 @@ class SceneReader {
   }
 
   Collector& c_;
+  std::string file_;
+  std::vector<Diagnostic> map_file_diagnostics_;
+  bool map_unknown_ = false;
   std::string ego_id_ = "ego";
   IdIndex lane_ids_, zone_ids_, crosswalk_ids_, stop_line_ids_, signal_ids_, agent_ids_;
   std::vector<Reference> lane_refs_, signal_refs_;
@@ -502,6 +643,15 @@ const std::map<std::string, std::map<std::string, bool>>& native_scene_key_table
       {"Map",
        {{"name", false}, {"lanes", false}, {"drivable", false}, {"zones", false}, {"crosswalks", false},
         {"stop_lines", false}, {"signals", false}}},
+      {"MapDocument",
+       {{"format", true}, {"version", true}, {"name", false}, {"lanes", false}, {"drivable", false},
+        {"zones", false}, {"crosswalks", false}, {"stop_lines", false}, {"signals", false}}},
+      {"MapReference", {{"ref", true}, {"select", false}, {"signal_states", false}}},
+      {"MapFile", {{"path", true}, {"sha256", true}}},
+      {"MapSelection",
+       {{"lanes", false}, {"drivable", false}, {"zones", false}, {"crosswalks", false}, {"stop_lines", false},
+        {"signals", false}}},
+      {"SignalStates", {{"id", true}, {"states", true}}},
       {"Lane",
        {{"id", true}, {"type", false}, {"centerline", true}, {"left", true}, {"right", true},
         {"bidirectional", false}, {"speed_limit_mps", false}, {"successors", false}, {"predecessors", false},
@@ -527,10 +677,24 @@ cf::Result<cf::scene::Scene> read_scene_json(std::string_view text, const std::s
   Collector c(text, file_name, native_scene_key_table());
   const std::optional<Json> root = c.parse();
   if (!root) return c.finish();
-  SceneReader reader(c);
+  SceneReader reader(c, file_name);
   sc::Scene scene = reader.read(*root);
-  if (c.has_errors()) return c.finish();
+  if (c.has_errors()) {
+    std::vector<Diagnostic> out = c.finish();
+    out.insert(out.end(), reader.map_file_diagnostics().begin(), reader.map_file_diagnostics().end());
+    return out;
+  }
   return scene;
+}
+
+cf::Result<cf::scene::Map> read_map_json(std::string_view text, const std::string& file_name) {
+  Collector c(text, file_name, native_scene_key_table());
+  const std::optional<Json> root = c.parse();
+  if (!root) return c.finish();
+  SceneReader reader(c, file_name);
+  sc::Map map = reader.read_map_document(*root);
+  if (c.has_errors()) return c.finish();
+  return map;
 }
 
 cf::Result<cf::scene::Scene> read_scene_file(const std::string& path) {

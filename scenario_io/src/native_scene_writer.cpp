@@ -1,5 +1,6 @@
 // Writer of the native scene format: keys in the order of docs/scene-format.md, numbers as nlohmann::json
 // dumps them (shortest representation that round-trips), so equal scenes give identical bytes.
+#include "cf/io/native_map.hpp"
 #include "cf/io/native_scene.hpp"
 #include "native_json.hpp"
 
@@ -73,7 +74,20 @@ OJ lane_json(const sc::Lane& l) {
   return j;
 }
 
-OJ map_json(const sc::Map& m) {
+OJ phases_json(const std::vector<sc::Signal::Phase>& states) {
+  OJ a = OJ::array();
+  for (const auto& ph : states) {
+    OJ p = OJ::object();
+    p["t_us"] = ph.t_us;
+    p["state"] = sc::to_string(ph.state);
+    a.push_back(p);
+  }
+  return a;
+}
+
+}  // namespace
+
+OJ detail::map_json(const sc::Map& m) {
   OJ j = OJ::object();
   j["name"] = m.name;
   j["lanes"] = OJ::array();
@@ -115,13 +129,7 @@ OJ map_json(const sc::Map& m) {
   for (const auto& s : m.signals) {
     OJ a = OJ::object();
     a["id"] = s.id;
-    a["states"] = OJ::array();
-    for (const auto& ph : s.states) {
-      OJ p = OJ::object();
-      p["t_us"] = ph.t_us;
-      p["state"] = sc::to_string(ph.state);
-      a["states"].push_back(p);
-    }
+    a["states"] = phases_json(s.states);
     a["controlled_lanes"] = strings_json(s.controlled_lanes);
     if (s.position) a["position"] = pose_json(*s.position);
     j["signals"].push_back(a);
@@ -129,9 +137,39 @@ OJ map_json(const sc::Map& m) {
   return j;
 }
 
-}  // namespace
+namespace {
 
-std::string write_scene_json(const cf::scene::Scene& scene) {
+OJ map_reference_json(const SceneMapReference& ref) {
+  OJ j = OJ::object();
+  j["ref"] = OJ::object();
+  j["ref"]["path"] = ref.file.path;
+  j["ref"]["sha256"] = ref.file.sha256;
+  const MapSelection& sel = ref.select;
+  OJ select = OJ::object();
+  if (sel.lanes) select["lanes"] = strings_json(*sel.lanes);
+  if (sel.drivable) {
+    select["drivable"] = OJ::array();
+    for (std::size_t i : *sel.drivable) select["drivable"].push_back(i);
+  }
+  if (sel.zones) select["zones"] = strings_json(*sel.zones);
+  if (sel.crosswalks) select["crosswalks"] = strings_json(*sel.crosswalks);
+  if (sel.stop_lines) select["stop_lines"] = strings_json(*sel.stop_lines);
+  if (sel.signals) select["signals"] = strings_json(*sel.signals);
+  if (!select.empty()) j["select"] = select;
+  if (!sel.signal_states.empty()) {
+    j["signal_states"] = OJ::array();
+    for (const auto& [id, states] : sel.signal_states) {
+      OJ e = OJ::object();
+      e["id"] = id;
+      e["states"] = phases_json(states);
+      j["signal_states"].push_back(e);
+    }
+  }
+  return j;
+}
+
+// The scene document with `map` as the value of "map" (embedded or a reference).
+std::string scene_document(const cf::scene::Scene& scene, const OJ* map) {
   sc::Scene s = scene;  // id-keyed collections are written sorted, whatever order the caller built
   sc::sort_by_id(s);
   OJ j = OJ::object();
@@ -173,7 +211,7 @@ std::string write_scene_json(const cf::scene::Scene& scene) {
     route["commands"].push_back(e);
   }
   j["route"] = route;
-  j["map"] = map_json(s.map);
+  j["map"] = map ? *map : detail::map_json(s.map);
 
   j["agents"] = OJ::array();
   for (const auto& a : s.agents) {
@@ -194,6 +232,27 @@ std::string write_scene_json(const cf::scene::Scene& scene) {
     e["path"] = r.path;
     j["sensors"].push_back(e);
   }
+  return detail::pretty(j);
+}
+
+}  // namespace
+
+std::string write_scene_json(const cf::scene::Scene& scene) { return scene_document(scene, nullptr); }
+
+std::string write_scene_json(const cf::scene::Scene& scene, const SceneMapReference& ref) {
+  const OJ map = map_reference_json(ref);
+  return scene_document(scene, &map);
+}
+
+std::string write_map_json(const cf::scene::Map& map) {
+  sc::Scene holder;  // the map's collections are written sorted by id, as in a scene
+  holder.map = map;
+  sc::sort_by_id(holder);
+  OJ j = OJ::object();
+  j["format"] = "cfgen.map";
+  j["version"] = 1;
+  const OJ members = detail::map_json(holder.map);
+  for (auto it = members.begin(); it != members.end(); ++it) j[it.key()] = it.value();
   return detail::pretty(j);
 }
 

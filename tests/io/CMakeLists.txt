@@ -2,6 +2,7 @@
 set(CF_IO_TEST_SOURCES
   test_json_locator.cpp
   test_native_scene.cpp
+  test_native_map.cpp
   test_native_trajectory.cpp
   test_example_scenes.cpp
   test_opendrive.cpp

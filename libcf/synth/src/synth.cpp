@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <set>
@@ -191,6 +192,12 @@ class Synthesis {
       summary_.xodr_marked_lanes = *joined;
     }
     summary_.net_name = net_name_;
+    if (o_.on_network_map) {
+      // The whole network with the elements exactly as the per-scene crops copy them (scenes select from it).
+      scene::Map whole = detail::crop_map(pm_, Eigen::Vector2d::Zero(), std::numeric_limits<double>::infinity(), {});
+      whole.name = net_name_;
+      o_.on_network_map(whole);
+    }
     summary_.lanes = static_cast<int>(net_.lanes.size());
     summary_.traffic_lights = static_cast<int>(net_.tl_ids.size());
 

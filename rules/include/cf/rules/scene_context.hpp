@@ -160,8 +160,9 @@ class SceneContext {
   std::unique_ptr<cf::geometry::ObstacleField> static_field_;
   std::vector<std::size_t> dynamic_agents_;
   std::vector<std::size_t> static_agents_;
-  /// Shared with the previous scene of this thread when its drivable polygons are identical (consecutive
-  /// frames of one log crop the same polygons): the union and its index are built once.
+  /// Shared with every other scene (any thread) whose drivable polygons are identical, through a bounded
+  /// process-wide cache (scene_context.cpp: 32 areas, 4 million input vertices): the union and its index
+  /// are built once per distinct polygon set.
   std::shared_ptr<const cf::geometry::DrivableArea> drivable_;
   std::optional<cf::geometry::FrenetFrame> route_frame_;
   std::string route_error_;

@@ -59,6 +59,11 @@ struct SynthOptions {
   /// Called after every simulation step with the simulation time in microseconds, while the simulation
   /// is live (so `cf::synth::probe` queries may be used). For tests and diagnostics; may be empty.
   std::function<void(std::int64_t sim_time_us)> on_step;
+  /// Called once, before the first scene, with the whole network's map: every lane, drivable polygon, zone,
+  /// crosswalk, stop line and signal (signals without states), exactly as the per-scene crops copy them, so
+  /// that each scene's map is a selection of it (cf::io::MapSelector; `cfgen synth` writes it as the shared
+  /// map of the scenes). May be empty.
+  std::function<void(const scene::Map& network)> on_network_map;
 };
 
 /// Counts of one run (deterministic for a seed).
