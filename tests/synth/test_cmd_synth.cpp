@@ -51,7 +51,8 @@ TEST_F(CmdSynth, RerunIsByteIdenticalAndScenesValidate) {
   const CmdRun b = cfgen(common + " -o \"" + (dir_ / "b").string() + "\" --then-generate \"" + (dir_ / "b.jsonl").string() + "\"");
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto fa = read_dir(dir_ / "a"), fb = read_dir(dir_ / "b");
-  ASSERT_EQ(fa.size(), 4u);
+  ASSERT_EQ(fa.size(), 5u);  // 4 scenes and the network's shared map
+  ASSERT_TRUE(fa.count("grid.map.json"));
   EXPECT_EQ(fa, fb);
   const std::string ta = slurp(dir_ / "a.jsonl");
   EXPECT_FALSE(ta.empty());
@@ -128,7 +129,7 @@ TEST_F(CmdSynth, EveryNetworkKindGivesValidScenes) {
     ASSERT_EQ(r.exit_code, 0) << name << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
     EXPECT_EQ(j.at("scenes").get<int>(), 2) << name;
-    EXPECT_EQ(read_dir(out).size(), 2u) << name;
+    EXPECT_EQ(read_dir(out).size(), 3u) << name;  // 2 scenes and the shared map
     EXPECT_EQ(j.at("generate").at("scenes_read").get<int>(), 2) << name;
     EXPECT_GT(j.at("generate").at("tuples").get<int>(), 2) << name;  // more than the reference tuples
     const CmdRun v = cfgen("validate \"" + out.string() + "\"");
@@ -143,7 +144,7 @@ TEST_F(CmdSynth, EveryNetworkKindGivesValidScenes) {
 // boundary of every imported driving lane is dashed - SUMO's own rule (opposite edges) would say solid.
 TEST_F(CmdSynth, OpenDriveRoadMarksAreJoinedByOriginalId) {
   const std::string xodr = std::string(CF_SHARED_DIR) + "/data/esmini/resources/xodr/fabriksgatan.xodr";
-  const CmdRun r = cfgen("synth --net \"" + xodr + "\" --seed 2 --scenes 1 -q -o \"" + (dir_ / "f").string() + "\"");
+  const CmdRun r = cfgen("synth --net \"" + xodr + "\" --seed 2 --scenes 1 -q --embed-map -o \"" + (dir_ / "f").string() + "\"");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto files = read_dir(dir_ / "f");
   ASSERT_EQ(files.size(), 1u);
@@ -164,6 +165,53 @@ TEST_F(CmdSynth, OpenDriveRoadMarksAreJoinedByOriginalId) {
     ++driving;
   }
   EXPECT_GT(driving, 0);
+}
+
+// Issue 17: the shared-map form (default) and --embed-map give byte-identical tuples; the reference form is
+// smaller; a missing map file or a changed map is a diagnostic naming the scene file, the pointer and the map
+// path, exit 1, and with --skip-invalid the scene is skipped and counted.
+TEST_F(CmdSynth, SharedMapScenesLabelLikeEmbeddedOnesAndBadReferencesAreReported) {
+  const std::string common = "synth --net grid --seed 11 --scenes 6 --egos-per-time 2 --density 2 -q";
+  ASSERT_EQ(cfgen(common + " -o \"" + (dir_ / "ref").string() + "\"").exit_code, 0);
+  ASSERT_EQ(cfgen(common + " --embed-map -o \"" + (dir_ / "emb").string() + "\"").exit_code, 0);
+  const auto ref = read_dir(dir_ / "ref"), emb = read_dir(dir_ / "emb");
+  ASSERT_EQ(ref.size(), 7u);
+  ASSERT_EQ(emb.size(), 6u);
+  std::size_t ref_bytes = 0, emb_bytes = 0;
+  for (const auto& [name, text] : emb) {
+    ASSERT_TRUE(ref.count(name)) << name;
+    emb_bytes += text.size();
+    ref_bytes += ref.at(name).size();
+    EXPECT_NE(ref.at(name).find("\"ref\": {"), std::string::npos) << name;
+  }
+  EXPECT_LT(ref_bytes, emb_bytes);
+  const CmdRun gr = cfgen("generate \"" + (dir_ / "ref").string() + "\" -q -j 2 -o \"" + (dir_ / "ref.jsonl").string() + "\"");
+  ASSERT_EQ(gr.exit_code, 0) << gr.err;  // the map file in the directory is not taken for a scene
+  const CmdRun ge = cfgen("generate \"" + (dir_ / "emb").string() + "\" -q -j 1 -o \"" + (dir_ / "emb.jsonl").string() + "\"");
+  ASSERT_EQ(ge.exit_code, 0) << ge.err;
+  const std::string tuples = slurp(dir_ / "ref.jsonl");
+  EXPECT_FALSE(tuples.empty());
+  EXPECT_EQ(tuples, slurp(dir_ / "emb.jsonl"));
+  EXPECT_EQ(cfgen("validate \"" + (dir_ / "ref").string() + "\"").exit_code, 0);
+
+  // A changed map: every scene fails its digest check.
+  const fs::path map = dir_ / "ref" / "grid.map.json";
+  { std::ofstream(map, std::ios::app) << "\n"; }
+  const CmdRun changed = cfgen("generate \"" + (dir_ / "ref").string() + "\" -q -o \"" + (dir_ / "x.jsonl").string() + "\"");
+  EXPECT_EQ(changed.exit_code, 1);
+  EXPECT_NE(changed.err.find(".json:"), std::string::npos) << changed.err;
+  EXPECT_NE(changed.err.find("/map/ref/sha256: digest mismatch"), std::string::npos) << changed.err;
+  EXPECT_NE(changed.err.find("grid.map.json"), std::string::npos) << changed.err;
+  EXPECT_FALSE(fs::exists(dir_ / "x.jsonl"));  // no partial output
+  // A missing map: with --skip-invalid every scene is skipped and counted.
+  fs::remove(map);
+  const CmdRun missing = cfgen("generate \"" + (dir_ / "ref").string() + "\" --skip-invalid --json -q -o \"" +
+                               (dir_ / "y.jsonl").string() + "\"");
+  EXPECT_EQ(missing.exit_code, 0) << missing.err;
+  EXPECT_NE(missing.err.find("/map/ref/path: cannot read the referenced map"), std::string::npos) << missing.err;
+  EXPECT_NE(missing.err.find(map.lexically_normal().string()), std::string::npos) << missing.err;
+  const auto j = nlohmann::json::parse(missing.out);
+  EXPECT_EQ(j.at("scenes_skipped").get<int>(), 6) << missing.out;
 }
 
 }  // namespace
