@@ -148,7 +148,9 @@ cf::Result<sc::Map> materialize_map(const sc::Map& shared, const MapSelection& s
     filter(sl.lane_ids);
     if (sl.signal_id) {
       const std::size_t s = index_of(shared.signals, *sl.signal_id);
-      if (s == kNone || !signals[s]) {
+      const bool own = std::any_of(sel.own_signals.begin(), sel.own_signals.end(),
+                                   [&](const sc::Signal& g) { return g.id == *sl.signal_id; });
+      if (!own && (s == kNone || !signals[s])) {
         Diagnostic d;
         d.field = sel.stop_lines ? detail::child(detail::child(sp, "stop_lines"), static_cast<std::size_t>(
                                        std::find(sel.stop_lines->begin(), sel.stop_lines->end(), sl.id) -
@@ -183,7 +185,22 @@ cf::Result<sc::Map> materialize_map(const sc::Map& shared, const MapSelection& s
     }
     errors.push_back(std::move(d));
   }
+  // The scene's own elements: ids must not repeat a selected one.
+  auto add_own = [&](const auto& own, auto& into, const char* key, const char* what) {
+    for (std::size_t k = 0; k < own.size(); ++k) {
+      if (index_of(into, own[k].id) != kNone) {
+        Diagnostic d;
+        d.field = detail::child(detail::child(detail::child(pointer, key), k), "id");
+        d.message = std::string(what) + " id " + json_str(own[k].id) + " is also a selected " + what + " of the shared map";
+        errors.push_back(std::move(d));
+      }
+    }
+    into.insert(into.end(), own.begin(), own.end());
+  };
+  add_own(sel.own_stop_lines, out.stop_lines, "stop_lines", "stop line");
+  add_own(sel.own_signals, out.signals, "signals", "signal");
   if (!errors.empty()) return errors;
+  sort_map(out);
   return out;
 }
 
@@ -223,11 +240,17 @@ cf::Result<MapSelection> MapSelector::select(const sc::Map& scene_map_in) const 
     return "";
   };
   for (const std::string& why : {check_ids(scene_map.lanes, sh.lanes, "lane"), check_ids(scene_map.zones, sh.zones, "zone"),
-                                 check_ids(scene_map.crosswalks, sh.crosswalks, "crosswalk"),
-                                 check_ids(scene_map.stop_lines, sh.stop_lines, "stop line"),
-                                 check_ids(scene_map.signals, sh.signals, "signal")})
+                                 check_ids(scene_map.crosswalks, sh.crosswalks, "crosswalk")})
     if (!why.empty()) return fail(why);
   MapSelection sel;
+  // Stop lines and signals the shared map does not have are the scene's own (a log's traffic lights).
+  auto split_own = [&](auto& items, const auto& all, auto& own) {
+    auto shared_end = std::stable_partition(items.begin(), items.end(), [&](const auto& x) { return index_of(all, x.id) != kNone; });
+    own.assign(shared_end, items.end());
+    items.erase(shared_end, items.end());
+  };
+  split_own(scene_map.stop_lines, sh.stop_lines, sel.own_stop_lines);
+  split_own(scene_map.signals, sh.signals, sel.own_signals);
   sel.lanes = ids_unless_all(scene_map.lanes, sh.lanes);
   sel.zones = ids_unless_all(scene_map.zones, sh.zones);
   sel.crosswalks = ids_unless_all(scene_map.crosswalks, sh.crosswalks);
@@ -260,6 +283,9 @@ cf::Result<MapSelection> MapSelector::select(const sc::Map& scene_map_in) const 
   }
   // The selection must reproduce the scene's map exactly (everything else of an element: geometry, markings,
   // references filtered to the selection).
+  scene_map.stop_lines.insert(scene_map.stop_lines.end(), sel.own_stop_lines.begin(), sel.own_stop_lines.end());
+  scene_map.signals.insert(scene_map.signals.end(), sel.own_signals.begin(), sel.own_signals.end());
+  sort_map(scene_map);
   auto m = materialize_map(sh, sel);
   if (!m) return fail(m.diagnostics().front().message);
   const auto want = detail::map_json(scene_map), got = detail::map_json(*m);

@@ -393,35 +393,39 @@ class SceneReader {
         if (auto ring = c_.ring(*g, child(p, "polygon"), true)) cw.polygon = *ring;
       map.crosswalks.push_back(std::move(cw));
     });
-    each(j, ptr, "stop_lines", [&](const Json& e, const std::string& p) {
-      if (!c_.object(e, p, "StopLine")) return;
-      sc::StopLine sl;
-      sl.id = c_.string_or(e, p, "id", "");
-      if (Collector::member(e, "id") && e["id"].is_string()) register_id(c_, stop_line_ids_, sl.id, p, "stop line");
-      if (const Json* g = Collector::member(e, "line"))
-        if (auto pl = c_.polyline(*g, child(p, "line"), 2)) sl.line = *pl;
-      lane_list(e, p, "lane_ids", sl.lane_ids);
-      const auto control =
-          enum_member<sc::StopControl>(c_, e, p, "control", sc::stop_control_from_string, kStopControls, "stop control");
-      sl.control = control.value_or(sc::StopControl::kSignal);
-      if (const Json* s = Collector::member(e, "signal_id")) {
-        sl.signal_id = c_.string(*s, child(p, "signal_id"));
-        if (sl.signal_id) signal_refs_.push_back({*sl.signal_id, child(p, "signal_id")});
-      } else if (control == sc::StopControl::kSignal) {
-        c_.error(child(p, "signal_id"), "missing key \"signal_id\" (required when control is \"signal\")");
-      }
-      map.stop_lines.push_back(std::move(sl));
-    });
-    each(j, ptr, "signals", [&](const Json& e, const std::string& p) {
-      if (!c_.object(e, p, "Signal")) return;
-      sc::Signal sig;
-      sig.id = c_.string_or(e, p, "id", "");
-      if (Collector::member(e, "id") && e["id"].is_string()) register_id(c_, signal_ids_, sig.id, p, "signal");
-      sig.states = read_phases(e, p);
-      lane_list(e, p, "controlled_lanes", sig.controlled_lanes);
-      if (const Json* g = Collector::member(e, "position")) sig.position = c_.pose(*g, child(p, "position"));
-      map.signals.push_back(std::move(sig));
-    });
+    each(j, ptr, "stop_lines", [&](const Json& e, const std::string& p) { read_stop_line(e, p, map.stop_lines); });
+    each(j, ptr, "signals", [&](const Json& e, const std::string& p) { read_signal(e, p, map.signals); });
+  }
+
+  void read_stop_line(const Json& e, const std::string& p, std::vector<sc::StopLine>& out) {
+    if (!c_.object(e, p, "StopLine")) return;
+    sc::StopLine sl;
+    sl.id = c_.string_or(e, p, "id", "");
+    if (Collector::member(e, "id") && e["id"].is_string()) register_id(c_, stop_line_ids_, sl.id, p, "stop line");
+    if (const Json* g = Collector::member(e, "line"))
+      if (auto pl = c_.polyline(*g, child(p, "line"), 2)) sl.line = *pl;
+    lane_list(e, p, "lane_ids", sl.lane_ids);
+    const auto control =
+        enum_member<sc::StopControl>(c_, e, p, "control", sc::stop_control_from_string, kStopControls, "stop control");
+    sl.control = control.value_or(sc::StopControl::kSignal);
+    if (const Json* s = Collector::member(e, "signal_id")) {
+      sl.signal_id = c_.string(*s, child(p, "signal_id"));
+      if (sl.signal_id) signal_refs_.push_back({*sl.signal_id, child(p, "signal_id")});
+    } else if (control == sc::StopControl::kSignal) {
+      c_.error(child(p, "signal_id"), "missing key \"signal_id\" (required when control is \"signal\")");
+    }
+    out.push_back(std::move(sl));
+  }
+
+  void read_signal(const Json& e, const std::string& p, std::vector<sc::Signal>& out) {
+    if (!c_.object(e, p, "Signal")) return;
+    sc::Signal sig;
+    sig.id = c_.string_or(e, p, "id", "");
+    if (Collector::member(e, "id") && e["id"].is_string()) register_id(c_, signal_ids_, sig.id, p, "signal");
+    sig.states = read_phases(e, p);
+    lane_list(e, p, "controlled_lanes", sig.controlled_lanes);
+    if (const Json* g = Collector::member(e, "position")) sig.position = c_.pose(*g, child(p, "position"));
+    out.push_back(std::move(sig));
   }
 
   // The "states" member of a signal (or of a scene's signal_states entry): phases with increasing times.
@@ -506,6 +510,9 @@ class SceneReader {
       std::string id = c_.string_or(e, p, "id", "");
       ref.select.signal_states.emplace_back(std::move(id), read_phases(e, p));
     });
+    // The scene's own stop lines and signals (e.g. from a log's traffic lights), beside the selected ones.
+    each(j, ptr, "stop_lines", [&](const Json& e, const std::string& p) { read_stop_line(e, p, ref.select.own_stop_lines); });
+    each(j, ptr, "signals", [&](const Json& e, const std::string& p) { read_signal(e, p, ref.select.own_signals); });
     map_unknown_ = true;  // until the map is materialised: references into it cannot be checked
     if (c_.error_count() != errors_before) return;
 
@@ -543,7 +550,7 @@ class SceneReader {
     map = std::move(m).value();
     map_unknown_ = false;
     for (const auto& lane : map.lanes) lane_ids_.emplace(lane.id, ptr);
-    for (const auto& sig : map.signals) signal_ids_.emplace(sig.id, ptr);
+    for (const auto& sig : map.signals) signal_ids_.emplace(sig.id, ptr);  // the scene's own are there already
   }
 
   void read_agents(const Json& j, const std::string& ptr, sc::Scene& s) {
@@ -646,7 +653,7 @@ const std::map<std::string, std::map<std::string, bool>>& native_scene_key_table
       {"MapDocument",
        {{"format", true}, {"version", true}, {"name", false}, {"lanes", false}, {"drivable", false},
         {"zones", false}, {"crosswalks", false}, {"stop_lines", false}, {"signals", false}}},
-      {"MapReference", {{"ref", true}, {"select", false}, {"signal_states", false}}},
+      {"MapReference", {{"ref", true}, {"select", false}, {"signal_states", false}, {"stop_lines", false}, {"signals", false}}},
       {"MapFile", {{"path", true}, {"sha256", true}}},
       {"MapSelection",
        {{"lanes", false}, {"drivable", false}, {"zones", false}, {"crosswalks", false}, {"stop_lines", false},

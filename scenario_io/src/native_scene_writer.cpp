@@ -85,6 +85,25 @@ OJ phases_json(const std::vector<sc::Signal::Phase>& states) {
   return a;
 }
 
+OJ stop_line_json(const sc::StopLine& s) {
+  OJ a = OJ::object();
+  a["id"] = s.id;
+  a["line"] = points_json(s.line);
+  a["lane_ids"] = strings_json(s.lane_ids);
+  a["control"] = sc::to_string(s.control);
+  if (s.signal_id) a["signal_id"] = *s.signal_id;
+  return a;
+}
+
+OJ signal_json(const sc::Signal& s) {
+  OJ a = OJ::object();
+  a["id"] = s.id;
+  a["states"] = phases_json(s.states);
+  a["controlled_lanes"] = strings_json(s.controlled_lanes);
+  if (s.position) a["position"] = pose_json(*s.position);
+  return a;
+}
+
 }  // namespace
 
 OJ detail::map_json(const sc::Map& m) {
@@ -116,24 +135,9 @@ OJ detail::map_json(const sc::Map& m) {
     j["crosswalks"].push_back(a);
   }
   j["stop_lines"] = OJ::array();
-  for (const auto& s : m.stop_lines) {
-    OJ a = OJ::object();
-    a["id"] = s.id;
-    a["line"] = points_json(s.line);
-    a["lane_ids"] = strings_json(s.lane_ids);
-    a["control"] = sc::to_string(s.control);
-    if (s.signal_id) a["signal_id"] = *s.signal_id;
-    j["stop_lines"].push_back(a);
-  }
+  for (const auto& s : m.stop_lines) j["stop_lines"].push_back(stop_line_json(s));
   j["signals"] = OJ::array();
-  for (const auto& s : m.signals) {
-    OJ a = OJ::object();
-    a["id"] = s.id;
-    a["states"] = phases_json(s.states);
-    a["controlled_lanes"] = strings_json(s.controlled_lanes);
-    if (s.position) a["position"] = pose_json(*s.position);
-    j["signals"].push_back(a);
-  }
+  for (const auto& s : m.signals) j["signals"].push_back(signal_json(s));
   return j;
 }
 
@@ -164,6 +168,14 @@ OJ map_reference_json(const SceneMapReference& ref) {
       e["states"] = phases_json(states);
       j["signal_states"].push_back(e);
     }
+  }
+  if (!sel.own_stop_lines.empty()) {
+    j["stop_lines"] = OJ::array();
+    for (const auto& x : sel.own_stop_lines) j["stop_lines"].push_back(stop_line_json(x));
+  }
+  if (!sel.own_signals.empty()) {
+    j["signals"] = OJ::array();
+    for (const auto& x : sel.own_signals) j["signals"].push_back(signal_json(x));
   }
   return j;
 }

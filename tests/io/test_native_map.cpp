@@ -304,3 +304,38 @@ TEST_F(SharedMapFiles, CacheEvictsTheLeastRecentlyUsedBeyondItsCapacity) {
   ASSERT_TRUE(tiny.load(p("a")).ok());
   EXPECT_EQ(tiny.stats().entries, 0u);
 }
+
+// Stop lines and signals that only the scene has (a Bench2Drive frame's traffic lights) travel with the scene.
+TEST_F(SharedMapFiles, SceneOwnStopLinesAndSignalsTravelWithTheScene) {
+  sc::Scene s = cropped_scene({});
+  sc::Signal own;
+  own.id = "tl_log";
+  own.states = {{-500000, sc::SignalState::kRed}, {1000000, sc::SignalState::kGreen}};
+  own.controlled_lanes = {"in_r"};
+  s.map.signals.push_back(own);
+  sc::StopLine line = s.map.stop_lines.front();
+  line.id = "zz_log_stop";
+  line.signal_id = "tl_log";
+  s.map.stop_lines.push_back(line);
+  sc::sort_by_id(s);
+  const MapSelector selector(*cf::io::read_map_json(map_text_, "m"));
+  auto text = cf::io::write_scene_json_referencing(s, selector, ref_);
+  ASSERT_TRUE(text.ok()) << text.diagnostics().front().message;
+  const auto j = nlohmann::json::parse(*text);
+  ASSERT_EQ(j["map"]["signals"].size(), 1u);
+  EXPECT_EQ(j["map"]["signals"][0]["id"], "tl_log");
+  EXPECT_EQ(j["map"]["stop_lines"][0]["id"], "zz_log_stop");
+  write(dir_ / "scenes" / "s.json", *text);
+  auto back = cf::io::read_scene_file((dir_ / "scenes" / "s.json").string());
+  ASSERT_TRUE(back.ok()) << cf::format_diagnostic(back.diagnostics().front());
+  EXPECT_EQ(cf::io::write_scene_json(*back), cf::io::write_scene_json(s));
+
+  // An own id that repeats a selected one is an error at its pointer.
+  auto bad = j;
+  bad["map"]["signals"][0]["id"] = "tl_main";
+  bad["map"]["stop_lines"][0]["signal_id"] = "tl_main";
+  const auto r = cf::io::read_scene_json(bad.dump(2), (dir_ / "scenes" / "s.json").string());
+  ASSERT_FALSE(r.ok());
+  const auto f = fields(r.diagnostics());
+  EXPECT_NE(std::find(f.begin(), f.end(), "/map/signals/0/id"), f.end());
+}

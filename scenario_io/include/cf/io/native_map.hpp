@@ -47,6 +47,10 @@ struct MapSelection {
   std::optional<std::vector<std::string>> signals;
   /// (signal id, states), in the order written; each id at most once.
   std::vector<std::pair<std::string, std::vector<cf::scene::Signal::Phase>>> signal_states;
+  /// The scene's own stop lines and signals, not in the shared map (e.g. traffic lights from a log frame);
+  /// added to the selected ones (ids must differ from theirs).
+  std::vector<cf::scene::StopLine> own_stop_lines;
+  std::vector<cf::scene::Signal> own_signals;
 };
 
 /// A scene's map in the reference form.
