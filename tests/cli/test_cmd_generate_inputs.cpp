@@ -30,6 +30,31 @@ const std::string kBadClip = repo("tests/data/bench2drive/Bad_Town99_Route8_Weat
 const std::string kMap = repo("tests/data/bench2drive/Town99.xodr");
 }  // namespace
 
+// convert --shared-map: the town once as Town99.map.json, every frame referencing it (its traffic lights as the
+// scene's own); the tuples equal those of the embedded frames and of the on-the-fly conversion.
+TEST(CmdGenerateBench2Drive, SharedTownMapGivesTheSameTuples) {
+  const auto scenes = tmp("b2d_shared"), direct = tmp("shared_direct.jsonl"), shared = tmp("shared.jsonl");
+  fs::remove_all(scenes);
+  auto c = run_cfgen("convert --bench2drive " + kClip + " --map " + kMap + " --shared-map -o " + scenes.string() + " --json");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  ASSERT_TRUE(fs::exists(scenes / "Town99.map.json"));
+  int referencing = 0;
+  for (const auto& e : fs::directory_iterator(scenes)) {
+    if (e.path().filename() == "Town99.map.json" || e.path().extension() != ".json") continue;
+    const auto j = nlohmann::json::parse(slurp(e.path()));
+    referencing += j["map"].contains("ref") ? 1 : 0;
+  }
+  EXPECT_EQ(referencing, 5);
+  auto g = run_cfgen("generate " + scenes.string() + " -o " + shared.string() + " -j 2 -q");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  auto d = run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " -o " + direct.string() + " -j 1 -q");
+  ASSERT_EQ(d.exit_code, 0) << d.err;
+  const std::string text = slurp(shared);
+  ASSERT_FALSE(text.empty());
+  EXPECT_TRUE(text == slurp(direct)) << "the shared-map frames label differently";
+  EXPECT_EQ(run_cfgen("validate " + scenes.string()).exit_code, 0);
+}
+
 TEST(CmdGenerateBench2Drive, EqualsConvertThenGenerate) {
   const auto direct = tmp("direct.jsonl"), direct2 = tmp("direct_j2.jsonl"), two_step = tmp("two_step.jsonl");
   const auto summary = tmp("b2d_summary.json");

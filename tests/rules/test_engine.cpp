@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include <numbers>
+#include <thread>
 
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -138,9 +139,9 @@ TEST(ResultJson, FixedKeysInfinityAsNull) {
 namespace cf::rules {
 namespace {
 
-// Consecutive frames of a log crop the same drivable polygons: SceneContext reuses the previous scene's
-// DrivableArea (same object) when the polygons are equal vertex for vertex, builds a new one otherwise, and
-// the checks give exactly what a context built from scratch gives.
+// Scenes with the same drivable polygons (consecutive frames of a log, crops of one shared map) share one
+// DrivableArea (same object) through the process-wide cache, on any thread and after other scenes; polygons
+// that differ in one vertex get their own; the checks give exactly what a context built from scratch gives.
 TEST(SceneContextDrivableReuse, SharedOnlyForIdenticalPolygonsAndResultsUnchanged) {
   const auto c = test::load_case(std::filesystem::path(CF_TEST_DATA_DIR) / "rules/map.drivable_area/fail.json");
   ASSERT_FALSE(c.scene.map.drivable.empty());
@@ -155,9 +156,13 @@ TEST(SceneContextDrivableReuse, SharedOnlyForIdenticalPolygonsAndResultsUnchange
   ASSERT_NE(m.drivable(), nullptr);
   EXPECT_NE(m.drivable(), a.drivable());
 
-  // After the other scene, the original polygons get a fresh area again; every result equals the first run.
+  // After the other scene, and on another thread, the original polygons get the cached area; every result
+  // equals the first run.
   const SceneContext again = SceneContext::build(c.scene, c.thresholds);
-  EXPECT_NE(again.drivable(), a.drivable());
+  EXPECT_EQ(again.drivable(), a.drivable());
+  const cf::geometry::DrivableArea* from_thread = nullptr;
+  std::thread([&] { from_thread = SceneContext::build(c.scene, c.thresholds).drivable(); }).join();
+  EXPECT_EQ(from_thread, a.drivable());
   const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
   const CheckReport r1 = engine.check(a, c.scene, c.trajectory, c.intent);
   const CheckReport r2 = engine.check(again, c.scene, c.trajectory, c.intent);
