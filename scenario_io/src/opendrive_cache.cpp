@@ -6,11 +6,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
+#include "cf/base/atomic_file.hpp"
+#include "cf/base/output_lock.hpp"
 #include "cf/base/sha256.hpp"
 #include "cf/io/opendrive_cache.hpp"
 
@@ -47,6 +49,23 @@ class Out {
   std::string buf_;
 };
 
+constexpr std::size_t kSealHex = 64;
+
+// Smallest encodings, for In::count: a string is its 8-byte length; a point two doubles.
+constexpr std::size_t kStr = sizeof(std::uint64_t);
+constexpr std::size_t kPts = sizeof(std::uint64_t);
+// A lane: id, type, centreline, left line + marking, right line + marking, two flags, successors,
+// predecessors, two neighbour flags, junction and turn flags. Drivable: outer + hole count. Zone: id, kind,
+// polygon. Crosswalk: id, polygon. Stop line: id, line, lanes, control, signal flag. Signal: id, lanes,
+// state count, position flag. Signal state: time + state.
+constexpr std::size_t kLane = 2 * kStr + 3 * kPts + 2 * kStr + 2 + 2 * kStr + 2 + 2;
+constexpr std::size_t kDrivable = kPts + sizeof(std::uint64_t);
+constexpr std::size_t kZone = 2 * kStr + kPts;
+constexpr std::size_t kCrosswalk = kStr + kPts;
+constexpr std::size_t kStopLine = kStr + kPts + kStr + kStr + 1;
+constexpr std::size_t kSignal = kStr + kStr + sizeof(std::uint64_t) + 1;
+constexpr std::size_t kSignalState = sizeof(std::int64_t) + kStr;
+
 class In {
  public:
   In(std::string_view data, std::string& where) : d_(data), where_(where) {}
@@ -58,9 +77,11 @@ class In {
     pos_ += sizeof(T);
     return v;
   }
-  std::uint64_t count() {
+  /// A length prefix, checked against the bytes left: each of the `n` elements takes at least `min_bytes`
+  /// of them, so a damaged count is an error, never an allocation larger than the data allows.
+  std::uint64_t count(std::size_t min_bytes = 1) {
     const auto n = raw<std::uint64_t>();
-    if (n > d_.size() - pos_) throw std::runtime_error("bad length at byte " + std::to_string(pos_));
+    if (n > (d_.size() - pos_) / min_bytes) throw std::runtime_error("bad length at byte " + std::to_string(pos_));
     return n;
   }
   bool b() { return raw<char>() != 0; }
@@ -72,12 +93,12 @@ class In {
     return v;
   }
   std::vector<std::string> strs() {
-    std::vector<std::string> v(count());
+    std::vector<std::string> v(count(kStr));
     for (auto& x : v) x = str();
     return v;
   }
   std::vector<Eigen::Vector2d> pts() {
-    std::vector<Eigen::Vector2d> v(count());
+    std::vector<Eigen::Vector2d> v(count(2 * sizeof(double)));
     for (auto& p : v) {
       const double x = f64();
       p = {x, f64()};
@@ -160,7 +181,8 @@ scene::Map map_from_binary(In& in) {
   scene::Map m;
   where = "/map/name";
   m.name = in.str();
-  m.lanes.resize(in.count());
+  where = "/map/lanes";
+  m.lanes.resize(in.count(kLane));
   for (std::size_t i = 0; i < m.lanes.size(); ++i) {
     where = "/map/lanes/" + std::to_string(i);
     auto& l = m.lanes[i];
@@ -186,27 +208,27 @@ scene::Map map_from_binary(In& in) {
     l.turn = in.opt_str();
   }
   where = "/map/drivable";
-  m.drivable.resize(in.count());
+  m.drivable.resize(in.count(kDrivable));
   for (auto& d : m.drivable) {
     d.outer.vertices = in.pts();
-    d.holes.resize(in.count());
+    d.holes.resize(in.count(kPts));
     for (auto& h : d.holes) h.vertices = in.pts();
   }
   where = "/map/zones";
-  m.zones.resize(in.count());
+  m.zones.resize(in.count(kZone));
   for (auto& z : m.zones) {
     z.id = in.str();
     z.kind = in.en<scene::ZoneKind>(scene::zone_kind_from_string);
     z.polygon.vertices = in.pts();
   }
   where = "/map/crosswalks";
-  m.crosswalks.resize(in.count());
+  m.crosswalks.resize(in.count(kCrosswalk));
   for (auto& c : m.crosswalks) {
     c.id = in.str();
     c.polygon.vertices = in.pts();
   }
   where = "/map/stop_lines";
-  m.stop_lines.resize(in.count());
+  m.stop_lines.resize(in.count(kStopLine));
   for (auto& s : m.stop_lines) {
     s.id = in.str();
     s.line = in.pts();
@@ -215,11 +237,11 @@ scene::Map map_from_binary(In& in) {
     s.signal_id = in.opt_str();
   }
   where = "/map/signals";
-  m.signals.resize(in.count());
+  m.signals.resize(in.count(kSignal));
   for (auto& s : m.signals) {
     s.id = in.str();
     s.controlled_lanes = in.strs();
-    s.states.resize(in.count());
+    s.states.resize(in.count(kSignalState));
     for (auto& p : s.states) {
       p.t_us = in.raw<std::int64_t>();
       p.state = in.en<scene::SignalState>(scene::signal_state_from_string);
@@ -285,8 +307,70 @@ std::int64_t elapsed_us(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// Writes one cache entry (docs/reliability.md). Safe by construction against a second writer: the name is
+/// the content's key, so every writer of it writes the same bytes, each through its own temporary and an
+/// atomic rename (cf::AtomicFile). The entry's lock `<entry>.lock` serves the cleanup: its holder removes the
+/// temporaries dead writers of the entry left; a writer that finds it held leaves the write to the holder.
+/// A failure (full disk, read-only directory) is a warning: the map itself is fine, only not cached.
+/// On a hit: temporaries of this entry (a writer killed while another completed the entry) are removed under
+/// the entry's lock, when there are any and the lock is free. Best effort: a read-only cache stays as it is.
+void remove_stale_entry_temporaries(const std::string& entry) {
+  namespace fs = std::filesystem;
+  const fs::path path(entry);
+  const std::string name = path.filename().string();
+  std::error_code ec;
+  bool any = false;
+  for (const auto& e : fs::directory_iterator(path.parent_path(), ec)) {
+    const auto target = temporary_target(e.path().filename().string());
+    if (target && *target == name) any = true;
+  }
+  if (!any) return;
+  try {
+    const OutputLock lock(entry + ".lock", entry);
+    remove_stale_temporaries(path.parent_path().string(), [&](const std::string& t) { return t == name; });
+  } catch (const OutputError&) {
+    // busy (its holder cleans up) or not writable
+  }
+}
+
+std::optional<Diagnostic> write_map_cache(const std::string& entry, const std::string& bytes) {
+  namespace fs = std::filesystem;
+  const fs::path path(entry);
+  try {
+    std::error_code ec;
+    fs::create_directories(path.parent_path(), ec);
+    const OutputLock lock(entry + ".lock", entry);
+    const std::string name = path.filename().string();
+    remove_stale_temporaries(path.parent_path().string(), [&](const std::string& t) { return t == name; });
+    write_file_atomic(entry, bytes);
+    return std::nullopt;
+  } catch (const OutputBusy&) {
+    return std::nullopt;  // another process is writing these very bytes
+  } catch (const OutputError& e) {
+    Diagnostic d;
+    d.severity = Severity::kWarning;
+    d.file = entry;
+    d.message = std::string("cannot write the map cache: ") + e.what();
+    return d;
+  }
+}
+
 constexpr const char* kFormat = "cfgen.mapcache";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: sealed ("self_sha256")
+
+// The seal: the header's last member `"self_sha256":"<64 hex>"` is the SHA-256 of the whole entry (header,
+// newline, payload) with those digits written as '0', so every changed byte and every truncation shows.
+constexpr std::string_view kSealKey = "\"self_sha256\":\"";
+bool seal_intact(const std::string& text, std::size_t header_end) {
+  const std::size_t need = kSealKey.size() + kSealHex + 2;
+  if (header_end == std::string::npos || header_end < need) return false;
+  const std::size_t at = header_end - kSealHex - 2;
+  if (text.compare(at - kSealKey.size(), kSealKey.size(), kSealKey) != 0 || text.compare(at + kSealHex, 2, "\"}") != 0)
+    return false;
+  std::string zeroed = text;
+  zeroed.replace(at, kSealHex, kSealHex, '0');
+  return sha256_hex(zeroed) == text.substr(at, kSealHex);
+}
 
 }  // namespace
 
@@ -332,7 +416,12 @@ std::string serialize_map_cache(const ConvertedMap& m, const OpenDriveOptions& o
   j["sha256"] = m.sha256;
   j["options"] = options_to_json(options);
   j["summary"] = summary_to_json(m.summary);
-  return j.dump() + "\n" + map_to_binary(m.map);
+  j["self_sha256"] = std::string(kSealHex, '0');
+  std::string doc = j.dump();
+  const std::size_t at = doc.size() - kSealHex - 2;  // the header ends with `"self_sha256":"<hex>"}`
+  doc += "\n" + map_to_binary(m.map);
+  doc.replace(at, kSealHex, sha256_hex(doc));
+  return doc;
 }
 
 cf::Result<ConvertedMap> parse_map_cache(const std::string& text, const std::string& file_name,
@@ -343,7 +432,7 @@ cf::Result<ConvertedMap> parse_map_cache(const std::string& text, const std::str
   json j;
   try {
     j = json::parse(text.substr(0, nl));
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond double (1e999)
     d.line = 1;
     d.message = std::string("cache header is not valid JSON: ") + e.what();
     return cf::Result<ConvertedMap>::failure(d);
@@ -364,6 +453,8 @@ cf::Result<ConvertedMap> parse_map_cache(const std::string& text, const std::str
     if (nl == std::string::npos) throw std::runtime_error("no map payload");
     In in(std::string_view(text).substr(nl + 1), where);
     m.map = map_from_binary(in);
+    where = "/self_sha256";
+    if (!seal_intact(text, nl)) throw std::runtime_error("the entry does not match its \"self_sha256\" seal (damaged)");
     return m;
   } catch (const std::exception& e) {
     d.field = where;
@@ -398,6 +489,7 @@ cf::Result<CachedLoad> load_opendrive_cached(const std::string& xodr_path, const
         out.converted = std::move(cached).value();
         out.cache_hit = true;
         out.cache_read_us = elapsed_us(t0);
+        remove_stale_entry_temporaries(out.cache_file);
         return out;
       }
     }
@@ -411,28 +503,8 @@ cf::Result<CachedLoad> load_opendrive_cached(const std::string& xodr_path, const
   out.converted.map = to_scene_map(*parsed, options);
   out.convert_us = elapsed_us(t2);
   std::vector<Diagnostic> warnings = parsed.diagnostics();
-  if (!out.cache_file.empty()) {
-    std::error_code ec;
-    std::filesystem::create_directories(cache_dir, ec);
-    const std::string tmp = out.cache_file + ".tmp." + std::to_string(::getpid());
-    bool ok = false;
-    {
-      std::ofstream o(tmp, std::ios::binary | std::ios::trunc);
-      if (o) {
-        o << serialize_map_cache(out.converted, options);
-        ok = static_cast<bool>(o.flush());
-      }
-    }
-    if (ok) ok = std::rename(tmp.c_str(), out.cache_file.c_str()) == 0;
-    if (!ok) {
-      std::remove(tmp.c_str());
-      Diagnostic d;
-      d.severity = Severity::kWarning;
-      d.file = out.cache_file;
-      d.message = "cannot write the map cache";
-      warnings.push_back(d);
-    }
-  }
+  if (!out.cache_file.empty())
+    if (auto w = write_map_cache(out.cache_file, serialize_map_cache(out.converted, options))) warnings.push_back(*w);
   cf::Result<CachedLoad> result(std::move(out));
   for (auto& w : warnings) result.add_warning(std::move(w));
   return result;

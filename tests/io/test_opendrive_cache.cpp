@@ -1,10 +1,19 @@
 // SHA-256 and the converted-map cache: a hit reproduces the map exactly, a changed file misses.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
-#include <unistd.h>
+#include <vector>
+
+#include "cf/base/output_lock.hpp"
 
 #include "cf/io/opendrive.hpp"
 #include "cf/io/opendrive_cache.hpp"
@@ -145,6 +154,151 @@ TEST_F(MapCache, CorruptCacheIsAMissAndStaleOptionsAreRejected) {
   ASSERT_FALSE(t.ok());
   EXPECT_EQ(t.diagnostics()[0].field, "/map/signals");
   EXPECT_NE(t.diagnostics()[0].message.find("truncated"), std::string::npos) << t.diagnostics()[0].message;
+}
+
+// ---- the entry is sealed: damage is a miss, never a wrong map (docs/reliability.md) -------------------------
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(dir)) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+TEST_F(MapCache, EverySingleByteChangeAndTruncationOfAnEntryIsRejected) {
+  const cf::io::OpenDriveOptions opt;
+  const std::string cache = (dir_ / "cache").string();
+  auto first = cf::io::load_opendrive_cached(xodr_, opt, cache);
+  ASSERT_TRUE(first.ok());
+  const std::string pristine = slurp(first->cache_file);
+  const std::size_t header = pristine.find('\n');
+  ASSERT_NE(header, std::string::npos);
+  ASSERT_TRUE(cf::io::parse_map_cache(pristine, "e.cfmap", opt).ok());
+  std::mt19937 rng(18);
+  // Every byte of the header, the newline, the first and last 64 payload bytes, 300 random payload bytes.
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i <= header + 64 && i < pristine.size(); ++i) at.push_back(i);
+  for (std::size_t i = pristine.size() - 64; i < pristine.size(); ++i) at.push_back(i);
+  for (int i = 0; i < 300; ++i) at.push_back(std::uniform_int_distribution<std::size_t>(header, pristine.size() - 1)(rng));
+  for (const std::size_t pos : at) {
+    std::string bad = pristine;
+    bad[pos] = static_cast<char>(bad[pos] ^ std::uniform_int_distribution<int>(1, 255)(rng));
+    const auto r = cf::io::parse_map_cache(bad, "e.cfmap", opt);
+    ASSERT_FALSE(r.ok()) << "byte " << pos << " changed, the entry is accepted";
+    EXPECT_EQ(r.diagnostics()[0].file, "e.cfmap");
+    EXPECT_TRUE(r.diagnostics()[0].line > 0 || !r.diagnostics()[0].field.empty()) << r.diagnostics()[0].message;
+  }
+  std::vector<std::size_t> lengths = {0, 1, header, header + 1, pristine.size() - 1};
+  for (int i = 0; i < 100; ++i) lengths.push_back(std::uniform_int_distribution<std::size_t>(0, pristine.size() - 1)(rng));
+  for (const std::size_t len : lengths)
+    EXPECT_FALSE(cf::io::parse_map_cache(pristine.substr(0, len), "e.cfmap", opt).ok()) << "truncated to " << len;
+  // A damaged entry on disk is a miss: the load converts afresh, gives the same map and rewrites the entry.
+  std::string bad = pristine;
+  bad[pristine.size() / 2 + header / 2] ^= 0x10;
+  std::ofstream(first->cache_file, std::ios::binary | std::ios::trunc) << bad;
+  auto again = cf::io::load_opendrive_cached(xodr_, opt, cache);
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->cache_hit);
+  expect_same_map(again->converted.map, first->converted.map);
+  EXPECT_EQ(slurp(first->cache_file), pristine);
+}
+
+TEST_F(MapCache, ADamagedCountIsAnErrorNotAHugeAllocation) {
+  const cf::io::OpenDriveOptions opt;
+  auto first = cf::io::load_opendrive_cached(xodr_, opt, (dir_ / "cache").string());
+  ASSERT_TRUE(first.ok());
+  std::string doc = slurp(first->cache_file);
+  // The payload starts with the map name (length + bytes), then the lane count: claim 2^40 lanes.
+  const std::size_t payload = doc.find('\n') + 1;
+  std::uint64_t name_len = 0;
+  std::memcpy(&name_len, doc.data() + payload, sizeof name_len);
+  const std::uint64_t huge = std::uint64_t{1} << 40;
+  std::memcpy(doc.data() + payload + 8 + name_len, &huge, sizeof huge);
+  const auto r = cf::io::parse_map_cache(doc, "e.cfmap", opt);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].field, "/map/lanes");
+  EXPECT_NE(r.diagnostics()[0].message.find("bad length"), std::string::npos) << r.diagnostics()[0].message;
+}
+
+TEST_F(MapCache, TheWriterRemovesStaleTemporariesAndLeavesNothingElse) {
+  const cf::io::OpenDriveOptions opt;
+  const fs::path cache = dir_ / "cache";
+  auto first = cf::io::load_opendrive_cached(xodr_, opt, cache.string());
+  ASSERT_TRUE(first.ok());
+  const std::string entry = fs::path(first->cache_file).filename().string();
+  EXPECT_EQ(files_in(cache), std::vector<std::string>{entry});
+  // Temporaries of killed writers of this entry go with the next write; another entry's stay (its own writer
+  // may be alive and holds that entry's lock, not this one).
+  fs::remove(first->cache_file);
+  std::ofstream(cache / (entry + ".tmp.999999")) << "partial";
+  std::ofstream(cache / (entry + ".tmp.1")) << "partial";
+  std::ofstream(cache / "other.cfmap.tmp.5") << "partial";
+  auto second = cf::io::load_opendrive_cached(xodr_, opt, cache.string());
+  ASSERT_TRUE(second.ok());
+  EXPECT_FALSE(second->cache_hit);
+  EXPECT_EQ(files_in(cache), (std::vector<std::string>{entry, "other.cfmap.tmp.5"}));
+}
+
+TEST_F(MapCache, AnEntryLockedByAnotherWriterIsLeftToItWithoutAWarning) {
+  const cf::io::OpenDriveOptions opt;
+  const fs::path cache = dir_ / "cache";
+  fs::create_directories(cache);
+  const std::string entry =
+      (cache / (cf::io::map_cache_key(cf::io::sha256_hex(slurp(xodr_)), opt) + ".cfmap")).string();
+  {
+    // Locks are per open file description: this one stands for another process writing the same entry.
+    cf::OutputLock held(entry + ".lock", entry);
+    auto r = cf::io::load_opendrive_cached(xodr_, opt, cache.string());
+    ASSERT_TRUE(r.ok());
+    for (const auto& d : r.diagnostics())  // the map's own notes only: no warning about the cache
+      EXPECT_EQ(d.severity, cf::Severity::kNote) << cf::format_diagnostic(d);
+    EXPECT_FALSE(fs::exists(entry));
+    EXPECT_EQ(files_in(cache), std::vector<std::string>{fs::path(entry).filename().string() + ".lock"});
+  }
+  auto r = cf::io::load_opendrive_cached(xodr_, opt, cache.string());
+  ASSERT_TRUE(r.ok());
+  EXPECT_TRUE(fs::exists(entry));
+}
+
+TEST_F(MapCache, AFullDiskIsAWarningAndLeavesNoEntryAndNoTemporary) {
+  const cf::io::OpenDriveOptions opt;
+  const fs::path cache = dir_ / "cache";
+  // A file-size limit of 1 KiB with SIGXFSZ ignored: writes fail with EFBIG, as they fail with ENOSPC.
+  struct rlimit old {};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  auto* old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  struct rlimit lim = old;
+  lim.rlim_cur = 1024;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &lim), 0);
+  auto r = cf::io::load_opendrive_cached(xodr_, opt, cache.string());
+  ::setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r->converted.map.lanes.empty());
+  std::vector<cf::Diagnostic> warnings;
+  for (const auto& d : r.diagnostics())
+    if (d.severity != cf::Severity::kNote) warnings.push_back(d);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].severity, cf::Severity::kWarning);
+  EXPECT_NE(warnings[0].message.find("cannot write the map cache"), std::string::npos) << warnings[0].message;
+  EXPECT_NE(warnings[0].message.find("File too large"), std::string::npos) << warnings[0].message;
+  EXPECT_TRUE(files_in(cache).empty()) << ::testing::PrintToString(files_in(cache));
+}
+
+// fuzz_map_cache finding (docs/reliability.md): a header number beyond double (1e999) threw nlohmann's
+// out_of_range out of parse_map_cache (std::terminate in every reader of the cache). Now a located error.
+TEST(MapCacheFuzzRegression, HeaderNumberBeyondDoubleIsALocatedError) {
+  const cf::io::OpenDriveOptions opt;
+  const auto r = cf::io::parse_map_cache("{\"format\": 1e999}\n", "e.cfmap", opt);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].file, "e.cfmap");
+  EXPECT_EQ(r.diagnostics()[0].line, 1);
+  EXPECT_NE(r.diagnostics()[0].message.find("not valid JSON"), std::string::npos) << r.diagnostics()[0].message;
+  std::ifstream in(std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_map_cache/header_number_1e999.cfmap", std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  ASSERT_FALSE(ss.str().empty());
+  EXPECT_FALSE(cf::io::parse_map_cache(ss.str(), "f.cfmap", opt).ok());
 }
 
 }  // namespace

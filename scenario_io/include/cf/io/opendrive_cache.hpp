@@ -1,8 +1,10 @@
 #pragma once
 // A converted-town cache: a town is parsed and sampled once, then reused. One file per town and options,
 // `<dir>/<sha256 of the .xodr bytes>-<options hash>.cfmap`: a one-line JSON header (format "cfgen.mapcache"
-// version 1, sha256, the options, the network summary), a newline, then the converted cf::scene::Map as a
-// binary payload (little-endian doubles copied bit for bit, so a hit reproduces the map exactly).
+// version 2, sha256, the options, the network summary, last "self_sha256"), a newline, then the converted
+// cf::scene::Map as a binary payload (little-endian doubles copied bit for bit, so a hit reproduces the map
+// exactly). "self_sha256" is the SHA-256 of the whole entry with its own 64 digits written as '0' (the seal of
+// the shard manifests): a damaged or truncated entry is a miss, never a wrong map.
 
 #include <cstdint>
 #include <map>
@@ -64,8 +66,10 @@ struct CachedLoad {
 };
 
 /// Reads `xodr_path`; with a non-empty `cache_dir`, returns the cached conversion when its key (file sha256 +
-/// options) matches, else parses, converts and writes the cache (temporary file + rename). An unreadable or
-/// stale cache entry is a miss, not an error; a cache that cannot be written is a warning.
+/// options) matches, else parses, converts and writes the cache (cf::AtomicFile: temporary, fsync, rename;
+/// under the entry's lock `<entry>.lock`, whose holder removes temporaries of killed writers; a writer that
+/// finds the lock held skips the write, the holder writes the same bytes). An unreadable, damaged or stale
+/// cache entry is a miss, not an error; a cache that cannot be written (full disk) is a warning.
 cf::Result<CachedLoad> load_opendrive_cached(const std::string& xodr_path, const OpenDriveOptions& options,
                                              const std::string& cache_dir);
 

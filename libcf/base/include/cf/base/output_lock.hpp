@@ -58,9 +58,15 @@ inline std::size_t remove_stale_temporaries(const std::string& dir,
   return removed;
 }
 
+/// The OutputLock is held by another live process (a subclass, for writers that may skip the write instead,
+/// such as a cache whose other writer produces the same bytes).
+struct OutputBusy : OutputError {
+  using OutputError::OutputError;
+};
+
 class OutputLock {
  public:
-  /// Takes the lock `path` without waiting. When another live process holds it, throws OutputError:
+  /// Takes the lock `path` without waiting. When another live process holds it, throws OutputBusy:
   /// "<what> is being written by another process (pid N, lock file <path>)...".
   OutputLock(std::string path, const std::string& what) : path_(std::move(path)) {
     for (int attempt = 0; attempt < 100; ++attempt) {
@@ -73,7 +79,7 @@ class OutputLock {
         fd_ = -1;
         if (err != EWOULDBLOCK)
           throw OutputError("cannot lock " + path_ + ": " + std::strerror(err));
-        throw OutputError(what + " is being written by another process (" +
+        throw OutputBusy(what + " is being written by another process (" +
                           (owner.empty() ? std::string("pid unknown") : "pid " + owner) + ", lock file " + path_ +
                           "); wait for it to finish or write elsewhere");
       }
