@@ -78,32 +78,43 @@ LaneLocator::LaneLocator(const scene::Map& map, double cell_m) : cell_m_(cell_m 
     entries_.push_back(std::move(e));
   }
   std::sort(entries_.begin(), entries_.end(), [](const Entry& a, const Entry& b) { return a.id < b.id; });
-  for (std::size_t i = 0; i < entries_.size(); ++i)
-    for (long long key : cells_of(entries_[i].lo, entries_[i].hi)) grid_.emplace_back(key, i);
+  for (std::size_t i = 0; i < entries_.size(); ++i) {
+    if (const auto cells = cells_of(entries_[i].lo, entries_[i].hi)) {
+      for (long long key : *cells) grid_.emplace_back(key, i);
+    } else {
+      wide_.push_back(i);
+    }
+  }
   std::sort(grid_.begin(), grid_.end());
 }
 
-std::vector<long long> LaneLocator::cells_of(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
+std::optional<std::vector<long long>> LaneLocator::cells_of(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
+  constexpr double kMaxIndex = 1 << 30;  // cell_key packs 32 bits per axis
+  constexpr double kMaxCellsPerLane = 4096;
+  const double fx0 = std::floor(lo.x() / cell_m_), fx1 = std::floor(hi.x() / cell_m_);
+  const double fy0 = std::floor(lo.y() / cell_m_), fy1 = std::floor(hi.y() / cell_m_);
+  for (const double f : {fx0, fx1, fy0, fy1})
+    if (!(std::abs(f) < kMaxIndex)) return std::nullopt;  // also NaN
+  if ((fx1 - fx0 + 1) * (fy1 - fy0 + 1) > kMaxCellsPerLane) return std::nullopt;
   std::vector<long long> out;
-  const long long x0 = static_cast<long long>(std::floor(lo.x() / cell_m_));
-  const long long x1 = static_cast<long long>(std::floor(hi.x() / cell_m_));
-  const long long y0 = static_cast<long long>(std::floor(lo.y() / cell_m_));
-  const long long y1 = static_cast<long long>(std::floor(hi.y() / cell_m_));
-  for (long long x = x0; x <= x1; ++x)
-    for (long long y = y0; y <= y1; ++y) out.push_back(cell_key(x, y));
+  for (auto x = static_cast<long long>(fx0); x <= static_cast<long long>(fx1); ++x)
+    for (auto y = static_cast<long long>(fy0); y <= static_cast<long long>(fy1); ++y) out.push_back(cell_key(x, y));
   return out;
 }
 
 std::vector<std::string> LaneLocator::lanes_at(const Eigen::Vector2d& p) const {
-  const long long key = cell_key(static_cast<long long>(std::floor(p.x() / cell_m_)),
-                                 static_cast<long long>(std::floor(p.y() / cell_m_)));
-  auto it = std::lower_bound(grid_.begin(), grid_.end(), std::make_pair(key, std::size_t{0}));
   std::vector<std::string> out;
-  for (; it != grid_.end() && it->first == key; ++it) {
-    const Entry& e = entries_[it->second];
-    if (p.x() < e.lo.x() || p.y() < e.lo.y() || p.x() > e.hi.x() || p.y() > e.hi.y()) continue;
+  auto test = [&](const Entry& e) {
+    if (p.x() < e.lo.x() || p.y() < e.lo.y() || p.x() > e.hi.x() || p.y() > e.hi.y()) return;
     if (point_in_ring(e.ring, p)) out.push_back(e.id);
+  };
+  if (const auto cell = cells_of(p, p)) {
+    const long long key = cell->front();
+    for (auto it = std::lower_bound(grid_.begin(), grid_.end(), std::make_pair(key, std::size_t{0}));
+         it != grid_.end() && it->first == key; ++it)
+      test(entries_[it->second]);
   }
+  for (const std::size_t i : wide_) test(entries_[i]);
   std::sort(out.begin(), out.end());
   return out;
 }

@@ -552,4 +552,16 @@ TEST(CommonRoadConvert, SharedSampleEndToEnd) {
   EXPECT_EQ(sc.obstacles.size(), 22u);
 }
 
+// fuzz_commonroad finding (docs/reliability.md): a bound point at x = 501e9 made the lane index of the
+// conversion list 10^16 grid cells (a hang). The converter now finishes; the regression input is the fuzzer's.
+TEST(CommonRoadFuzzRegression, BoundPointFarAwayDoesNotHangTheConversion) {
+  const std::string file = std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_commonroad/lanelet_bound_501e9_hang.xml";
+  auto sc = cf::io::read_commonroad_file(file);
+  ASSERT_TRUE(sc.ok()) << cf::format_diagnostic(sc.diagnostics().front());
+  const auto r = convert_parsed(*sc);
+  for (const auto& d : r.diags)
+    if (d.severity == cf::Severity::kError) EXPECT_FALSE(d.message.empty());
+  EXPECT_GT(r.stats.egos, 0);
+}
+
 }  // namespace

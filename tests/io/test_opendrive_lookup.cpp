@@ -1,6 +1,8 @@
 // Lane lookup (spatial index vs brute force) and map cropping on OpenDRIVE-derived maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -58,6 +60,42 @@ TEST(LaneLocator, MatchesBruteForceOnFabriksgatan) {
     hits += !expect.empty();
   }
   EXPECT_GT(hits, 100);  // the sample really exercises lanes
+}
+
+// A lane spanning 1e9 m (or with a coordinate of 1e300) once made the grid list 10^16 cells (found by
+// fuzz_commonroad: a CommonRoad bound point x = 501e9 hung the conversion). Such lanes are kept outside the
+// grid and tested on every query: the index is bounded by the data, and the answers still equal brute force.
+TEST(LaneLocator, HugeAndFarLanesAreBoundedAndStillMatchBruteForce) {
+  auto m = load(kEsmini + "fabriksgatan.xodr");
+  auto add = [&](const std::string& id, std::vector<Eigen::Vector2d> left, std::vector<Eigen::Vector2d> right) {
+    cf::scene::Lane l;
+    l.id = id;
+    l.left.polyline = std::move(left);
+    l.right.polyline = std::move(right);
+    l.centerline = {(l.left.polyline.front() + l.right.polyline.front()) / 2,
+                    (l.left.polyline.back() + l.right.polyline.back()) / 2};
+    m.lanes.push_back(std::move(l));
+  };
+  add("zz/long", {{0, 0}, {501e9, 0}}, {{0, -3.5}, {501e9, -3.5}});
+  add("zz/far", {{1e300, 0}, {1e300 + 1e290, 0}}, {{1e300, -1}, {1e300 + 1e290, -1}});
+  add("zz/wide", {{-30, 40}, {30, 40}}, {{-30, -40}, {30, -40}});
+  const cf::io::LaneLocator loc(m, 0.5);  // small cells: "wide" spans 19,200 of them
+  std::mt19937_64 rng(18);
+  auto uni = [&](double lo, double hi) { return lo + (hi - lo) * static_cast<double>(rng() >> 11) / 9007199254740992.0; };
+  int long_hits = 0;
+  for (int i = 0; i < 3000; ++i) {
+    Eigen::Vector2d p(uni(-60, 60), uni(-60, 60));
+    if (i % 10 == 0) p = {uni(0, 1e12), uni(-4, 1)};
+    if (i == 1) p = {1e300, -0.5};
+    if (i == 2) p = {std::nan(""), 0};
+    std::vector<std::string> expect;
+    for (const auto& l : m.lanes)
+      if (inside(l, p)) expect.push_back(l.id);
+    std::sort(expect.begin(), expect.end());
+    ASSERT_EQ(loc.lanes_at(p), expect) << "p = (" << p.x() << ", " << p.y() << ")";
+    long_hits += std::count(expect.begin(), expect.end(), "zz/long") > 0;
+  }
+  EXPECT_GT(long_hits, 10);
 }
 
 const cf::scene::Lane& lane_of(const cf::scene::Map& m, const std::string& id) {

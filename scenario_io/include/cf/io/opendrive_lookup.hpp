@@ -39,10 +39,14 @@ class LaneLocator {
     bool bidirectional = false;
     Eigen::Vector2d lo, hi;  // bounding box
   };
-  std::vector<long long> cells_of(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
+  /// The grid cells of a box; nullopt when it spans more than kMaxCellsPerLane cells or lies beyond the
+  /// grid's index range (a lane 1e9 m long, a coordinate of 1e300): such lanes go to `wide_` instead, so the
+  /// index stays bounded by the data, never by the coordinates' magnitude.
+  std::optional<std::vector<long long>> cells_of(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
   double cell_m_;
   std::vector<Entry> entries_;                         // sorted by id
   std::vector<std::pair<long long, std::size_t>> grid_;  // (cell key, entry index), sorted
+  std::vector<std::size_t> wide_;                      // entries not in the grid, tested by every query
 };
 
 /// The part of `map` within `radius_m` of `center`: lanes with any centreline or boundary vertex (or segment)
