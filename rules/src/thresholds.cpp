@@ -3,11 +3,14 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 #include "cf/rules/serialize.hpp"
 #include "field_table.hpp"
@@ -132,6 +135,39 @@ std::string type_name(const json& j) {
 
 }  // namespace
 
+namespace {
+
+/// Line and column (1-based) of the first number outside strings that overflows a double; (1, 1) if none.
+std::pair<int, int> first_overflowing_number(const std::string& text) {
+  int line = 1, col = 1;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i, ++col;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '-' || (c >= '0' && c <= '9')) {
+      std::size_t j = i;
+      while (j < text.size() && std::strchr("+-.eE0123456789", text[j]) != nullptr) ++j;
+      if (!std::isfinite(std::strtod(text.substr(i, j - i).c_str(), nullptr))) return {line, col};
+      col += static_cast<int>(j - i);
+      i = j - 1;
+      continue;
+    }
+    if (c == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return {1, 1};
+}
+
+}  // namespace
+
 cf::Result<Thresholds> load_thresholds_json(const std::string& text, const std::string& name) {
   json root;
   try {
@@ -149,6 +185,12 @@ cf::Result<Thresholds> load_thresholds_json(const std::string& text, const std::
         ++col;
       }
     }
+    d.line = line;
+    d.column = col;
+    return cf::Result<Thresholds>::failure(d);
+  } catch (const json::exception& e) {  // out_of_range: a number beyond double (1e999) has no position
+    cf::Diagnostic d = make_diag(name, "", std::string("invalid JSON: ") + e.what());
+    const auto [line, col] = first_overflowing_number(text);
     d.line = line;
     d.column = col;
     return cf::Result<Thresholds>::failure(d);

@@ -123,6 +123,17 @@ TEST(Thresholds, SyntaxErrorReportsLineAndColumn) {
   EXPECT_NE(cf::format_diagnostic(r.diagnostics()[0]).find("t.json:4:"), std::string::npos);
 }
 
+// Found while fuzzing the cache header (docs/reliability.md): nlohmann throws out_of_range, not parse_error,
+// for a number beyond double; it escaped load_thresholds_json. Now an error at the number's line:column.
+TEST(Thresholds, NumberBeyondDoubleIsALocatedErrorNotAnException) {
+  auto r = load_thresholds_json("{\n  \"ttc\": {\"note\": \"1e999\", \"min_ttc_s\": 1e999}\n}\n", "t.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].file, "t.json");
+  EXPECT_EQ(r.diagnostics()[0].line, 2);
+  EXPECT_EQ(r.diagnostics()[0].column, 41);
+  EXPECT_NE(r.diagnostics()[0].message.find("invalid JSON"), std::string::npos) << r.diagnostics()[0].message;
+}
+
 TEST(Thresholds, GridMustNest) {
   auto r = load_thresholds_json(R"({"rollout": {"substep_us": 300000}})", "t.json");
   ASSERT_FALSE(r.ok());

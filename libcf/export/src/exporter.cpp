@@ -505,6 +505,9 @@ struct Exporter::Impl {
       d.column = static_cast<int>(e.byte);
       diags.push_back(d);
       return;
+    } catch (const nlohmann::json::exception& e) {  // out_of_range: a number beyond double (1e999)
+      diags.push_back(make_error(file, line_no, "", std::string("invalid JSON: ") + e.what()));
+      return;
     }
     Tuple t;
     if (!parse_tuple(j, file, line_no, t)) return;

@@ -136,7 +136,7 @@ Result<ShardManifest> read_manifest(const std::string& path) {
   OJson j;
   try {
     j = OJson::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // also out_of_range: a number beyond double (1e999)
     return Result<ShardManifest>::failure(detail::make_error(path, 0, "", std::string("invalid JSON: ") + e.what()));
   }
   Reader r{path, {}};
@@ -273,7 +273,7 @@ std::string dataset_manifest_problem(const std::string& dir, const std::string& 
   OJson ds;
   try {
     ds = OJson::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // also out_of_range: a number beyond double (1e999)
     return path + ": invalid JSON: " + e.what();
   }
   if (!ds.contains("shards") || !ds["shards"].is_array()) return path + ": /shards missing";
