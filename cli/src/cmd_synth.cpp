@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cf/base/atomic_file.hpp"
+#include "cf/base/output_lock.hpp"
 #include "cf/core/generate.hpp"
 #include "cf/io/native_scene.hpp"
 #include "cf/synth/synth.hpp"
@@ -64,15 +65,30 @@ int run_synth(SynthArgs& a) {
     return 1;
   }
 
+  // One synth per output directory (".cfgen-synth.lock") and per tuples file ("<file>.lock", as `cfgen
+  // generate`); while holding them, the temporaries dead writers of those outputs left are removed.
+  std::unique_ptr<OutputLock> dir_lock, tuples_lock;
   std::unique_ptr<core::Generator> gen;
   std::unique_ptr<AtomicFile> tuples_out;
   core::GenerateSummary gsum;
-  if (!a.then_generate.empty()) {
-    core::GeneratorOptions gopt;
-    gopt.tool_version = std::string("cfgen ") + CF_VERSION;
-    gopt.all_classes = a.all_classes;
-    gen = std::make_unique<core::Generator>(gopt);
-    tuples_out = std::make_unique<AtomicFile>(a.then_generate);
+  try {
+    dir_lock = std::make_unique<OutputLock>((std::filesystem::path(a.output) / ".cfgen-synth.lock").string(),
+                                            "the scene directory " + a.output);
+    remove_stale_temporaries(a.output, [](const std::string& t) { return ends_with(t, ".json"); });
+    if (!a.then_generate.empty()) {
+      tuples_lock = std::make_unique<OutputLock>(a.then_generate + ".lock", a.then_generate);
+      const std::filesystem::path t(a.then_generate);
+      const std::string parent = t.parent_path().string(), target = t.filename().string();
+      remove_stale_temporaries(parent.empty() ? "." : parent, [&](const std::string& n) { return n == target; });
+      core::GeneratorOptions gopt;
+      gopt.tool_version = std::string("cfgen ") + CF_VERSION;
+      gopt.all_classes = a.all_classes;
+      gen = std::make_unique<core::Generator>(gopt);
+      tuples_out = std::make_unique<AtomicFile>(a.then_generate);
+    }
+  } catch (const OutputError& e) {
+    std::cerr << "cfgen synth: " << e.what() << "\n";
+    return 1;
   }
 
   std::vector<std::string> written;

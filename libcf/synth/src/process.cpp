@@ -1,10 +1,14 @@
 #include "process.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -16,18 +20,67 @@ extern char** environ;
 
 namespace cf::synth::detail {
 
+namespace {
+
+constexpr const char* kWorkPrefix = "cfgen-synth-";
+
+/// Opens `path` as a directory and takes its flock without waiting; -1 when it is held (or not a directory).
+int lock_dir(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return -1;
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    return -1;
+  }
+  return fd;
+}
+
+}  // namespace
+
+int remove_stale_work_dirs(const std::string& root) {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(root, ec)) {
+    const std::string name = e.path().filename().string();
+    std::error_code ec2;
+    if (name.rfind(kWorkPrefix, 0) != 0 || !e.is_directory(ec2) || e.is_symlink(ec2)) continue;
+    const int fd = lock_dir(e.path().string());
+    if (fd < 0) continue;  // a live synth works in it
+    if (fs::remove_all(e.path(), ec2) != static_cast<std::uintmax_t>(-1)) ++removed;
+    ::close(fd);
+  }
+  return removed;
+}
+
 TempDir::TempDir(const std::string& root) {
-  std::string tmpl = root + "/cfgen-synth-XXXXXX";
-  std::vector<char> buf(tmpl.begin(), tmpl.end());
-  buf.push_back('\0');
-  if (!::mkdtemp(buf.data()))
-    throw std::runtime_error("cannot create a temporary directory in " + root + ": " + std::strerror(errno));
-  path_ = buf.data();
+  remove_stale_work_dirs(root);
+  // Between mkdtemp and flock another synth's sweep may take the new directory for a dead one and remove
+  // it: after locking, check that the path still names the locked directory, else start over.
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string tmpl = root + "/" + kWorkPrefix + "XXXXXX";
+    std::vector<char> buf(tmpl.begin(), tmpl.end());
+    buf.push_back('\0');
+    if (!::mkdtemp(buf.data()))
+      throw std::runtime_error("cannot create a temporary directory in " + root + ": " + std::strerror(errno));
+    const std::string path = buf.data();
+    const int fd = lock_dir(path);
+    struct stat held {}, now {};
+    if (fd >= 0 && ::fstat(fd, &held) == 0 && ::stat(path.c_str(), &now) == 0 && held.st_ino == now.st_ino &&
+        held.st_dev == now.st_dev) {
+      path_ = path;
+      fd_ = fd;
+      return;
+    }
+    if (fd >= 0) ::close(fd);
+  }
+  throw std::runtime_error("cannot create a temporary directory in " + root + ": it keeps being removed");
 }
 
 TempDir::~TempDir() {
   std::error_code ec;
   std::filesystem::remove_all(path_, ec);
+  if (fd_ >= 0) ::close(fd_);
 }
 
 std::string find_executable(const std::string& name) {
@@ -67,13 +120,17 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
 
-  // fork + exec: the child changes directory and redirects its output before exec.
+  // fork + exec: the child changes directory and redirects its output before exec. It dies with this thread
+  // (PR_SET_PDEATHSIG; the thread waits for it below), so a synth killed with kill -9 leaves no SUMO tool
+  // running in a work directory that the next synth removes.
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     r.output = std::string("fork failed: ") + std::strerror(errno);
     return r;
   }
   if (pid == 0) {
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
     const int fd = ::open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int devnull = ::open("/dev/null", O_RDONLY);
     if (fd < 0 || devnull < 0 || ::chdir(cwd.c_str()) != 0) ::_exit(127);

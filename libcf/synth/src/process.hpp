@@ -5,7 +5,10 @@
 
 namespace cf::synth::detail {
 
-/// mkdtemp under `root`; removed (recursively) by the destructor.
+/// mkdtemp `<root>/cfgen-synth-XXXXXX`, held with a flock on the directory itself for its whole life and
+/// removed (recursively) by the destructor. A writer killed with kill -9 cannot remove it, but the kernel
+/// releases its flock: the constructor first removes every `cfgen-synth-*` directory under `root` whose flock
+/// it can take (its owner is dead), so stale work directories do not pile up (docs/reliability.md).
 class TempDir {
  public:
   explicit TempDir(const std::string& root);
@@ -17,7 +20,11 @@ class TempDir {
 
  private:
   std::string path_;
+  int fd_ = -1;  ///< the directory, flocked
 };
+
+/// Removes the work directories under `root` that no live TempDir holds. Returns how many were removed.
+int remove_stale_work_dirs(const std::string& root);
 
 struct ProcessResult {
   int exit_code = -1;     ///< -1 when it could not be started or was killed by a signal
