@@ -25,5 +25,8 @@ add_dependencies(test_cli cfgen)
 if(TARGET cf::export)
   target_compile_definitions(test_cli PRIVATE CF_TEST_HAVE_EXPORT=1)
 endif()
+if(TARGET cf::synth)  # the `cfgen synth` writer tests of test_writer_crash.cpp
+  target_compile_definitions(test_cli PRIVATE CF_TEST_HAVE_SYNTH=1)
+endif()
 cf_set_warnings(test_cli)
 gtest_discover_tests(test_cli)

@@ -1,16 +1,21 @@
 // Writers against kill -9, a full disk (file-size limit) and a second writer (docs/reliability.md):
-// `cfgen generate` (JSONL and --format webdataset), `cfgen export`, `cfgen convert`, `cfgen shards merge`.
+// `cfgen generate` (JSONL and --format webdataset), `cfgen export`, `cfgen convert`, `cfgen shards merge`,
+// the OpenDRIVE map cache (`cfgen map info --cache`) and `cfgen synth` (with --then-generate).
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <functional>
 #include <iostream>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <random>
 #include <string>
 #include <thread>
@@ -228,6 +233,70 @@ TEST(WriterCrash, ShardsMergeKilledAnywhereRerunsIdenticallyWithoutStrayTemporar
   EXPECT_GT(k.reference.size(), shards_only.size());
 }
 
+// ---- the OpenDRIVE map cache (`cfgen map info --cache`, also `--map-cache` of generate/convert) ----------------
+
+/// The cache entries (`*.cfmap`) below `dir`.
+std::vector<std::string> cache_entries(const fs::path& dir) {
+  std::vector<std::string> v;
+  if (!fs::exists(dir)) return v;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".cfmap") v.push_back(e.path().filename().string());
+  return v;
+}
+
+TEST(WriterCrash, MapCacheKilledAnywhereIsAbsentOrCompleteAndTheRerunIsIdentical) {
+  Scratch s("crash_cache");
+  const auto cache = s / "cache";
+  const std::string args = "map info " + kMap + " --cache " + cache.string();
+  ASSERT_EQ(run_cfgen(args).exit_code, 0);
+  ASSERT_EQ(cache_entries(cache).size(), 1u);
+  const std::string entry = cache_entries(cache).front();
+  const std::string reference = slurp(cache / entry);
+  const auto reset = [&] { fs::remove_all(cache); };
+  const auto k = kill_and_rerun(
+      args, s.dir(), kKills, reset,
+      [&](int) {
+        // A reader (the next load) finds no entry or the complete one, never a prefix.
+        for (const auto& e : cache_entries(cache)) EXPECT_TRUE(slurp(cache / e) == reference) << "partial entry " << e;
+      },
+      {"cache/" + entry + ".tmp.999999", "cache/" + entry + ".tmp.3"});
+  expect_identical(k);
+  // The rerun of a killed load is a miss that rewrites the entry, or a hit; either way the entry is the same.
+  EXPECT_TRUE(k.after.at("cache/" + entry) == reference);
+}
+
+TEST(WriterLock, MapCacheWritersAtOnceAreSafeByConstruction) {
+  Scratch s("cache_race");
+  const auto cache = s / "cache";
+  const std::string args = "map info " + kMap + " --cache " + cache.string();
+  ASSERT_EQ(run_cfgen(args).exit_code, 0);
+  const std::string entry = cache_entries(cache).front();
+  const std::string reference = slurp(cache / entry);
+  for (int round = 0; round < 3; ++round) {
+    fs::remove_all(cache);
+    std::vector<pid_t> pids;
+    for (int i = 0; i < 4; ++i) pids.push_back(spawn_cfgen(args));
+    for (const pid_t p : pids) {
+      int status = 0;
+      ::waitpid(p, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "a concurrent map info failed";
+    }
+    EXPECT_EQ(cache_entries(cache), std::vector<std::string>{entry});
+    EXPECT_TRUE(slurp(cache / entry) == reference);
+    EXPECT_TRUE(leftovers(cache).empty()) << ::testing::PrintToString(leftovers(cache));
+  }
+  // While another process holds the entry's lock, a load leaves the write to it: exit 0, no entry.
+  fs::remove_all(cache);
+  fs::create_directories(cache);
+  {
+    cf::OutputLock held((cache / (entry + ".lock")).string(), entry);
+    const CliRun r = run_cfgen(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_TRUE(cache_entries(cache).empty());
+  }
+  EXPECT_TRUE(leftovers(cache).empty()) << ::testing::PrintToString(leftovers(cache));
+}
+
 // ---- a second writer -----------------------------------------------------------------------------------------
 
 void expect_refused(const CliRun& r, const std::string& lock) {
@@ -340,8 +409,124 @@ TEST(WriterFullDisk, EveryWriterFailsClearlyAndLeavesNothingAReaderWouldAccept) 
     // Scenes that fit are complete files; the one that did not is absent.
     EXPECT_EQ(run_cfgen("validate " + e.path().string()).exit_code, 0) << e.path();
   }
+  // The map cache: a warning naming the entry, the map info itself still printed, no entry, no temporary.
+  const auto cache = s / "cache";
+  const CliRun c = run_limited("map info " + kMap + " --cache " + cache.string(), 4);
+  EXPECT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.err.find("warning"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("cannot write the map cache"), std::string::npos) << c.err;
+  EXPECT_NE(c.err.find("File too large"), std::string::npos) << c.err;
+  EXPECT_TRUE(cache_entries(cache).empty());
   EXPECT_TRUE(leftovers(s.dir()).empty()) << ::testing::PrintToString(leftovers(s.dir()));
 }
+
+// ---- cfgen synth (scene files, the --then-generate tuples, the SUMO work directory in $TMPDIR) -------------
+#ifdef CF_TEST_HAVE_SYNTH
+
+/// The synth work directories (`cfgen-synth-*`) under `tmp`.
+std::vector<std::string> work_dirs(const fs::path& tmp) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(tmp))
+    if (e.path().filename().string().rfind("cfgen-synth-", 0) == 0) v.push_back(e.path().filename().string());
+  return v;
+}
+
+/// Points $TMPDIR (inherited by every cfgen the test starts) at `dir` for the test's lifetime.
+class TmpDirEnv {
+ public:
+  explicit TmpDirEnv(const fs::path& dir) {
+    if (const char* t = std::getenv("TMPDIR")) old_ = t;
+    fs::create_directories(dir);
+    ::setenv("TMPDIR", dir.c_str(), 1);
+  }
+  ~TmpDirEnv() {
+    if (old_) {
+      ::setenv("TMPDIR", old_->c_str(), 1);
+    } else {
+      ::unsetenv("TMPDIR");
+    }
+  }
+
+ private:
+  std::optional<std::string> old_;
+};
+
+TEST(WriterCrash, SynthKilledAnywhereRerunsIdenticallyWithoutStrayTemporaries) {
+  Scratch s("crash_synth");
+  const TmpDirEnv tmp(s / "tmp");
+  const auto scenes = s / "scenes", tuples = s / "t.jsonl";
+  const std::string args = "synth --net grid --seed 11 --scenes 3 -q -o " + scenes.string() + " --then-generate " +
+                           tuples.string();
+  const auto reset = [&] {
+    fs::remove_all(scenes);
+    fs::remove(tuples);
+  };
+  const auto k = kill_and_rerun(args, s.dir(), kKills, reset, {},
+                                {"scenes/grid_11_x.json.tmp.999999", "t.jsonl.tmp.4",
+                                 "tmp/cfgen-synth-AbC123/net.net.xml"});
+  expect_identical(k);
+  EXPECT_TRUE(work_dirs(s / "tmp").empty()) << ::testing::PrintToString(work_dirs(s / "tmp"));
+  EXPECT_GE(k.reference.size(), 4u);  // three scenes and the tuples
+}
+
+TEST(WriterLock, ASecondSynthOfTheSameOutputIsRefusedAndALiveWorkDirectoryIsKept) {
+  Scratch s("lock_synth");
+  const TmpDirEnv tmp(s / "tmp");
+  const auto scenes = s / "scenes", tuples = s / "t.jsonl";
+  fs::create_directories(scenes);
+  const std::string args = "synth --net grid --seed 11 --scenes 1 -q -o " + scenes.string();
+  {
+    cf::OutputLock held((scenes / ".cfgen-synth.lock").string(), "synth");
+    expect_refused(run_cfgen(args), (scenes / ".cfgen-synth.lock").string());
+    for (const auto& e : fs::directory_iterator(scenes))
+      EXPECT_EQ(e.path().filename(), ".cfgen-synth.lock") << "synth wrote while refused";
+  }
+  {
+    cf::OutputLock held((s / "t.jsonl.lock").string(), "t.jsonl");
+    expect_refused(run_cfgen(args + " --then-generate " + tuples.string()), (s / "t.jsonl.lock").string());
+    EXPECT_FALSE(fs::exists(tuples));
+  }
+  // A work directory whose synth is alive (its flock held) survives another synth's sweep; a dead one goes.
+  const auto live = s / "tmp" / "cfgen-synth-live01", dead = s / "tmp" / "cfgen-synth-dead01";
+  fs::create_directories(live);
+  fs::create_directories(dead);
+  write_text(live / "net.net.xml", "in use");
+  write_text(dead / "net.net.xml", "left by kill -9");
+  const int fd = ::open(live.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const CliRun r = run_cfgen(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  ::close(fd);
+  EXPECT_EQ(work_dirs(s / "tmp"), std::vector<std::string>{"cfgen-synth-live01"});
+  EXPECT_TRUE(leftovers(s.dir()).empty()) << ::testing::PrintToString(leftovers(s.dir()));
+}
+
+TEST(WriterFullDisk, SynthFailsClearlyAndLeavesNoPartialScene) {
+  Scratch s("full_synth");
+  const TmpDirEnv tmp(s / "tmp");
+  const auto scenes = s / "scenes", net = s / "n.net.xml";
+  // The network is made beforehand (without a limit): netgenerate itself does not notice a cut output file.
+  ASSERT_EQ(std::system(("netgenerate --grid --grid.number 2 --grid.length 120 -o '" + net.string() + "' >/dev/null 2>&1").c_str()), 0);
+  const std::string args = "synth --net " + net.string() + " --seed 11 --scenes 3 -q -o " + scenes.string();
+  ASSERT_EQ(run_cfgen(args).exit_code, 0);
+  std::uintmax_t smallest = UINTMAX_MAX;
+  for (const auto& e : fs::directory_iterator(scenes)) smallest = std::min(smallest, fs::file_size(e.path()));
+  fs::remove_all(scenes);
+  // The limit lets SUMO's own (small) route files in the work directory through but cuts every scene file.
+  const int kib = static_cast<int>(smallest / 1024) - 4;
+  ASSERT_GT(kib, 16);
+  const CliRun r = run_limited(args, kib);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  if (fs::exists(scenes))
+    for (const auto& e : fs::directory_iterator(scenes))
+      EXPECT_EQ(run_cfgen("validate " + e.path().string()).exit_code, 0) << "a cut scene file: " << e.path();
+  EXPECT_TRUE(work_dirs(s / "tmp").empty()) << ::testing::PrintToString(work_dirs(s / "tmp"));
+  EXPECT_TRUE(leftovers(s.dir()).empty()) << ::testing::PrintToString(leftovers(s.dir()));
+}
+
+#endif  // CF_TEST_HAVE_SYNTH
 
 }  // namespace
 }  // namespace cf::cli::testing

@@ -52,8 +52,38 @@ TEST(ShardsCorruption, EverySingleByteChangeAndTruncationIsDetected) {
     ASSERT_TRUE(r.ok()) << format_diagnostic(r.diagnostics().front());
     ASSERT_TRUE(merge_dataset(d.str(), {}).ok());
     const std::string data = f == Format::kWebDataset ? "t-00000-000.tar" : "t-00000.jsonl";
-    for (const std::string file : {data, std::string("t-00000.manifest.json"), std::string("t.dataset.json")})
+    for (const std::string& file : {data, std::string("t-00000.manifest.json"), std::string("t.dataset.json")})
       expect_every_damage_detected(d.str(), file, rng);
+  }
+}
+
+// Exhaustive on the sealed files: every byte position of a shard manifest and of the dataset manifest (three
+// changes each: flip the lowest bit, flip the case bit, a random non-zero XOR) and every truncation length
+// breaks the seal, which verification checks before anything else in those files. (The data files are
+// covered through their SHA-256 in the manifest: any change of their bytes changes it.)
+TEST(ShardsCorruption, EveryByteAndEveryTruncationOfEverySealedFileBreaksItsSeal) {
+  std::mt19937 rng(18);
+  for (Format f : {Format::kJsonl, Format::kWebDataset, Format::kInternVl}) {
+    TempDir d("seal_all");
+    ASSERT_TRUE(run_export(options_for(f, d.str(), 2), read_file(tuples_file())).ok());
+    ASSERT_TRUE(merge_dataset(d.str(), {}).ok());
+    for (const std::string& file : {std::string("t-00000.manifest.json"), std::string("t-00001.manifest.json"),
+                                    std::string("t.dataset.json")}) {
+      SCOPED_TRACE(file);
+      const std::string pristine = read_file(d.str() + "/" + file);
+      ASSERT_FALSE(seal_problem(pristine));
+      std::size_t missed = 0;
+      for (std::size_t pos = 0; pos < pristine.size(); ++pos) {
+        for (const int x : {1, 0x20, std::uniform_int_distribution<int>(1, 255)(rng)}) {
+          std::string bad = pristine;
+          bad[pos] = static_cast<char>(bad[pos] ^ x);
+          if (!seal_problem(bad)) ++missed;
+        }
+      }
+      for (std::size_t len = 0; len < pristine.size(); ++len)
+        if (!seal_problem(pristine.substr(0, len))) ++missed;
+      EXPECT_EQ(missed, 0u) << pristine.size() << " bytes";
+    }
   }
 }
 
