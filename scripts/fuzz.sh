@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer harnesses of fuzz/ (docs/reliability.md).
 #   scripts/fuzz.sh [SECONDS_PER_HARNESS] [HARNESS...]     default: 60 s, every harness
+#   CF_FUZZ_RUNS=N stops each harness after N executions (or the time, whichever comes first);
+#   CF_FUZZ_NO_BUILD=1 runs already built harnesses (several fuzz.sh at once); CF_FUZZ_JOBS=N: build
+#   parallelism (default 2); CF_CFGEN: a built cfgen for the map-cache seeds (default build/cli/cfgen; without
+#   it that corpus starts empty). CI (scripts/test.sh) runs `scripts/fuzz.sh 20`.
 # Installs clang + libFuzzer (Debian 12: clang-14, libclang-rt-14-dev) when missing, builds the harnesses in
 # build-fuzz/ with -fsanitize=fuzzer-no-link,address,undefined on every library, seeds each corpus from
 # tests/data and examples, builds a dictionary of the format's keywords (JSON Schema property names, XML
@@ -11,7 +15,8 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 SECONDS_PER=${1:-60}
 shift || true
-ALL=(fuzz_scene_json fuzz_trajectory_json fuzz_thresholds_json fuzz_tuple_jsonl fuzz_opendrive fuzz_bench2drive_frame)
+ALL=(fuzz_scene_json fuzz_trajectory_json fuzz_thresholds_json fuzz_tuple_jsonl fuzz_opendrive fuzz_bench2drive_frame
+     fuzz_bench2drive_gzip fuzz_commonroad fuzz_sumo_net fuzz_map_cache)
 HARNESSES=("$@")
 [ ${#HARNESSES[@]} -eq 0 ] && HARNESSES=("${ALL[@]}")
 
@@ -26,14 +31,37 @@ mkdir -p "$B"
 SAN="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 LAUNCH=()
 command -v ccache >/dev/null && LAUNCH=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
+if [ "${CF_FUZZ_NO_BUILD:-0}" != 1 ]; then
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
   "${LAUNCH[@]}" -DCF_BUILD_TESTS=OFF -DCF_BUILD_BENCHMARKS=OFF -DCF_WITH_SYNTH=OFF -DCF_WITH_EXPORT=OFF \
-  -DCF_BUILD_FUZZERS=ON -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN" \
+  -DCF_WITH_PYTHON=OFF -DCF_BUILD_FUZZERS=ON -DCMAKE_C_FLAGS="$SAN" -DCMAKE_CXX_FLAGS="$SAN" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$B/configure.log" 2>&1 || { cat "$B/configure.log"; exit 1; }
 cmake --build "$B" -j"${CF_FUZZ_JOBS:-2}" --target "${HARNESSES[@]}"
+fi
 
-# seeds <harness>: files to copy into the corpus
+# Seeds that are made, not found: SUMO networks (netgenerate) and map caches (cfgen map info --cache).
+GEN=$B/generated-seeds
+mkdir -p "$GEN/sumo" "$GEN/cfmap" "$GEN/frames"
+if command -v netgenerate >/dev/null && [ ! -e "$GEN/sumo/grid.net.xml" ]; then
+  netgenerate --grid --grid.number=2 --grid.length=100 --default.lanenumber=2 --tls.guess -o "$GEN/sumo/grid.net.xml" >/dev/null 2>&1 || true
+  netgenerate --spider --spider.arm-number=3 --spider.circle-number=1 -o "$GEN/sumo/spider.net.xml" >/dev/null 2>&1 || true
+fi
+CFGEN=${CF_CFGEN:-$ROOT/build/cli/cfgen}
+if [ -x "$CFGEN" ] && [ -z "$(ls -A "$GEN/cfmap")" ]; then
+  for x in tests/data/bench2drive/Town99.xodr tests/data/opendrive/geometries.xodr tests/data/opendrive/links.xodr; do
+    "$CFGEN" map info "$x" --cache "$GEN/cfmap" >/dev/null 2>&1 || true
+  done
+fi
+if [ -z "$(ls -A "$GEN/frames")" ]; then
+  for f in $(find tests/data/bench2drive -path '*anno*' -name '*.json.gz' | sort | head -20); do
+    gzip -dc "$f" >"$GEN/frames/$(basename "$(dirname "$(dirname "$f")")")_$(basename "$f" .gz)" 2>/dev/null || true
+  done
+fi
+
+# seeds <harness>: files to copy into the corpus (tests/data/fuzz/<harness>/ holds the regression inputs of
+# fixed findings; they are replayed by every run)
 seeds() {
+  ls tests/data/fuzz/"$1"/* 2>/dev/null || true
   case $1 in
     fuzz_scene_json) ls examples/scenes/*.json tests/data/scenes/*.json tests/data/rules/*/*.json ;;
     fuzz_trajectory_json) ls tests/data/scenes/trajectory_ego.json; find tests/data -name '*traj*.json' ;;
@@ -41,6 +69,10 @@ seeds() {
     fuzz_tuple_jsonl) find tests/data -name '*.jsonl' ;;
     fuzz_opendrive) find tests/data -name '*.xodr' ;;
     fuzz_bench2drive_frame) find tests/data/bench2drive -path '*anno*' -name '*.json*' | sort | head -40 ;;
+    fuzz_bench2drive_gzip) ls "$GEN"/frames/* ;;
+    fuzz_commonroad) ls tests/data/commonroad/*.xml ;;
+    fuzz_sumo_net) ls "$GEN"/sumo/*.net.xml ;;
+    fuzz_map_cache) ls "$GEN"/cfmap/*.cfmap ;;
   esac 2>/dev/null | sort -u
 }
 schema_of() {
@@ -54,7 +86,7 @@ schema_of() {
 # dictionary: JSON keys from the schema, or XML element/attribute names from the seeds
 make_dict() {
   python3 - "$@" <<'PY'
-import json, re, sys
+import gzip, json, re, sys
 h, schema, seeds = sys.argv[1], sys.argv[2], sys.argv[3:]
 words = set()
 def walk(o):
@@ -66,10 +98,32 @@ def walk(o):
             walk(v)
     elif isinstance(o, list):
         for x in o: walk(x)
+def keys(o):
+    if isinstance(o, dict):
+        for k, v in o.items():
+            words.add(k)
+            keys(v)
+    elif isinstance(o, list):
+        for x in o: keys(x)
+def quoted(w):
+    return '"\\"%s\\""' % w.replace('\\', '\\\\').replace('"', '\\"')
+JSON_TOKENS = ['"{"', '"}"', '"["', '"]"', '":"', '","', '"null"', '"true"', '"false"', '"NaN"', '"Infinity"',
+               '"-1e308"', '"1e999"']
 if schema:
     walk(json.load(open(schema)))
-    out = ['"\\"%s\\""' % w.replace('\\', '\\\\').replace('"', '\\"') for w in sorted(words)]
-    out += ['"{"', '"}"', '"["', '"]"', '":"', '","', '"null"', '"true"', '"false"', '"-1e308"', '"1e999"']
+    out = [quoted(w) for w in sorted(words)] + JSON_TOKENS
+elif h in ("fuzz_bench2drive_frame", "fuzz_bench2drive_gzip", "fuzz_map_cache"):
+    # JSON without a schema: the keys of the seeds (a map cache: of its one-line JSON header)
+    for s in seeds:
+        try: t = open(s, "rb").read()
+        except OSError: continue
+        if t[:2] == b"\x1f\x8b":
+            try: t = gzip.decompress(t)
+            except Exception: continue
+        if h == "fuzz_map_cache": t = t.split(b"\n", 1)[0]
+        try: keys(json.loads(t.decode("utf-8", "replace")))
+        except ValueError: pass
+    out = [quoted(w) for w in sorted(words) if w.isprintable()] + JSON_TOKENS
 else:
     for s in seeds:
         try: t = open(s, errors="replace").read()
@@ -83,8 +137,7 @@ PY
 }
 
 mkdir -p "$B/corpus" "$B/findings" "$B/dict"
-SUMMARY="$B/fuzz-summary.txt"
-: >"$SUMMARY"
+SUMMARY="$B/fuzz-summary.txt"  # appended: one line per harness run
 status=0
 for h in "${HARNESSES[@]}"; do
   C=$B/corpus/$h F=$B/findings/$h D=$B/dict/$h.dict
@@ -108,13 +161,14 @@ PY
   make_dict "$h" "$(schema_of "$h")" "${S[@]}" >"$D"
   log=$B/$h.log
   set +e
-  "$B/fuzz/$h" "$C" -dict="$D" -max_total_time="$SECONDS_PER" -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
+  "$B/fuzz/$h" "$C" -dict="$D" -max_total_time="$SECONDS_PER" ${CF_FUZZ_RUNS:+-runs=$CF_FUZZ_RUNS} -timeout=10 -rss_limit_mb=2048 -max_len=65536 \
     -print_final_stats=1 -artifact_prefix="$F/" >"$log" 2>&1
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   found=$(ls "$F" | wc -l)
-  line="$h: ${execs} executions in ${SECONDS_PER} s, corpus $(ls "$C" | wc -l) files, findings $found (exit $rc)"
+  secs=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$log" | tail -1 | grep -o '[0-9]* second' | grep -o '[0-9]*' || echo "$SECONDS_PER")
+  line="$(date -u +%FT%TZ) $h: ${execs} executions in ${secs:-$SECONDS_PER} s, corpus $(ls "$C" | wc -l) files, findings $found (exit $rc)"
   echo "$line" | tee -a "$SUMMARY"
   if [ "$rc" -ne 0 ] || [ "$found" -ne 0 ]; then status=1; tail -40 "$log"; fi
 done

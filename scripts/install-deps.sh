@@ -20,6 +20,9 @@ PKGS=(
 # (-DCF_WITH_PYTHON=OFF).
 [ "${CF_WITH_PYTHON:-1}" = 1 ] && PKGS+=(python3-dev pybind11-dev python3-numpy python3-torch python3-pytest python3-pil)
 [ "${CF_WITH_EXPORT:-1}" = 1 ] && PKGS+=(slurmctld slurmd slurm-client munge)
+# clang + libFuzzer for the harnesses in fuzz/ (scripts/fuzz.sh, run by scripts/test.sh; docs/reliability.md).
+# CF_WITH_FUZZ=0 leaves them out.
+[ "${CF_WITH_FUZZ:-1}" = 1 ] && PKGS+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

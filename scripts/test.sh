@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite: installs missing packages, builds, runs ctest (unit, property, end-to-end and
-# benchmark smoke tests).
+# benchmark smoke tests), then the reliability jobs of docs/reliability.md: every libFuzzer harness for a
+# short fixed budget (scripts/fuzz.sh, CF_CI_FUZZ_SECONDS each, default 20) and the test suite under
+# ASan + UBSan (scripts/sanitize.sh). CF_CI_FUZZ=0 / CF_CI_SANITIZE=0 leave those out.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
@@ -9,3 +11,9 @@ bash scripts/build.sh
 # are left out until the label fixes are merged; CF_CTEST_EXCLUDE_LABELS= (empty) runs everything.
 exclude=${CF_CTEST_EXCLUDE_LABELS-quality-goal}
 ctest --test-dir build --output-on-failure -j2 ${exclude:+-LE "$exclude"}
+if [ "${CF_CI_FUZZ:-1}" = 1 ]; then
+  bash scripts/fuzz.sh "${CF_CI_FUZZ_SECONDS:-20}"
+fi
+if [ "${CF_CI_SANITIZE:-1}" = 1 ]; then
+  bash scripts/sanitize.sh
+fi
