@@ -198,7 +198,21 @@ cf::Result<Thresholds> load_thresholds_json(const std::string& text, const std::
   std::vector<cf::Diagnostic> errors;
   Thresholds t;
   if (!root.is_object()) {
-    errors.push_back(make_diag(name, "", "expected an object, got " + type_name(root)));
+    // The root has no pointer to name: give the value's line:column (the first non-blank character).
+    cf::Diagnostic d = make_diag(name, "", "expected an object, got " + type_name(root));
+    d.line = 1;
+    d.column = 1;
+    for (const char c : text) {
+      if (c == '\n') {
+        ++d.line;
+        d.column = 1;
+      } else if (c == ' ' || c == '\t' || c == '\r') {
+        ++d.column;
+      } else {
+        break;
+      }
+    }
+    errors.push_back(d);
     return errors;
   }
   const auto& table = detail::field_table();

@@ -134,6 +134,22 @@ TEST(Thresholds, NumberBeyondDoubleIsALocatedErrorNotAnException) {
   EXPECT_NE(r.diagnostics()[0].message.find("invalid JSON"), std::string::npos) << r.diagnostics()[0].message;
 }
 
+// fuzz_thresholds_json finding: a document that is not an object ("3") had an error without line or pointer.
+TEST(Thresholds, TopLevelNonObjectIsALocatedError) {
+  auto r = load_thresholds_json("\n  3\n", "t.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].line, 2);
+  EXPECT_EQ(r.diagnostics()[0].column, 3);
+  EXPECT_NE(r.diagnostics()[0].message.find("expected an object"), std::string::npos);
+  std::ifstream in(std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_thresholds_json/top_level_integer.json");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  ASSERT_FALSE(ss.str().empty());
+  auto f = load_thresholds_json(ss.str(), "f.json");
+  ASSERT_FALSE(f.ok());
+  EXPECT_GT(f.diagnostics()[0].line, 0);
+}
+
 TEST(Thresholds, GridMustNest) {
   auto r = load_thresholds_json(R"({"rollout": {"substep_us": 300000}})", "t.json");
   ASSERT_FALSE(r.ok());
