@@ -184,7 +184,9 @@ TEST(CmdGenerateBench2Drive, MapRoutesAndCacheInputs) {
   auto r4 = run_cfgen("generate --bench2drive " + kClip + " --map " + kMap + " --map-cache " + file_not_dir.string() +
                       " -q -o " + w.string());
   EXPECT_EQ(r4.exit_code, 0) << r4.err;
-  EXPECT_EQ(r4.err, (file_not_dir / entries[0].filename()).string() + ": warning: cannot write the map cache\n");
+  const std::string entry = (file_not_dir / entries[0].filename()).string();
+  EXPECT_EQ(r4.err, entry + ": warning: cannot write the map cache: cannot create the lock file " + entry +
+                        ".lock: Not a directory\n");
   EXPECT_TRUE(slurp(w) == slurp(plain));
 }
 
