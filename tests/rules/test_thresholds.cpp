@@ -123,6 +123,33 @@ TEST(Thresholds, SyntaxErrorReportsLineAndColumn) {
   EXPECT_NE(cf::format_diagnostic(r.diagnostics()[0]).find("t.json:4:"), std::string::npos);
 }
 
+// Found while fuzzing the cache header (docs/reliability.md): nlohmann throws out_of_range, not parse_error,
+// for a number beyond double; it escaped load_thresholds_json. Now an error at the number's line:column.
+TEST(Thresholds, NumberBeyondDoubleIsALocatedErrorNotAnException) {
+  auto r = load_thresholds_json("{\n  \"ttc\": {\"note\": \"1e999\", \"min_ttc_s\": 1e999}\n}\n", "t.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].file, "t.json");
+  EXPECT_EQ(r.diagnostics()[0].line, 2);
+  EXPECT_EQ(r.diagnostics()[0].column, 41);
+  EXPECT_NE(r.diagnostics()[0].message.find("invalid JSON"), std::string::npos) << r.diagnostics()[0].message;
+}
+
+// fuzz_thresholds_json finding: a document that is not an object ("3") had an error without line or pointer.
+TEST(Thresholds, TopLevelNonObjectIsALocatedError) {
+  auto r = load_thresholds_json("\n  3\n", "t.json");
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].line, 2);
+  EXPECT_EQ(r.diagnostics()[0].column, 3);
+  EXPECT_NE(r.diagnostics()[0].message.find("expected an object"), std::string::npos);
+  std::ifstream in(std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_thresholds_json/top_level_integer.json");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  ASSERT_FALSE(ss.str().empty());
+  auto f = load_thresholds_json(ss.str(), "f.json");
+  ASSERT_FALSE(f.ok());
+  EXPECT_GT(f.diagnostics()[0].line, 0);
+}
+
 TEST(Thresholds, GridMustNest) {
   auto r = load_thresholds_json(R"({"rollout": {"substep_us": 300000}})", "t.json");
   ASSERT_FALSE(r.ok());
