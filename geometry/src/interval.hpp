@@ -33,7 +33,9 @@ class IntervalPair {
   /// rectangle (largest extents of both ends) to the hull of both relative ego footprints, minus the
   /// largest distance of a relative ego point from the chord between its end positions, h^2/8 times a bound
   /// of its second derivative (the agent frame turns: 2|da||du| + da^2 |u|, the ego turns in it: dr^2 r).
-  /// Second order in h, so near a flat minimum it prunes where the Lipschitz bound (first order) cannot.
+  /// Second order in h where an ego corner is the closest feature, so near a flat minimum it prunes where the
+  /// Lipschitz bound (first order) cannot; first order where an agent corner faces a turning ego edge (the
+  /// hull's diagonal chords cut inside the edge's sweep).
   /// -infinity when the ego's extents change over the interval.
   double hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
 

@@ -194,9 +194,11 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
   if (best_f < 0.0) {
     best_f = p.translation_argmin();
   } else {
-    // Polish around the branch-and-bound node that found the minimum (a few node widths).
-    const double w = p.lipschitz() > 0.0 ? std::min(0.5, 4.0 * tolerance::kContinuousMin_m / p.lipschitz()) : 0.5;
-    detail::polish(p, w, best, best_f);
+    // Polish over the whole interval: the branch and bound stops at any value within the accuracy of the
+    // minimum, and which one it meets first depends on the frame (rounding); the golden section converges to
+    // the interval's minimum (one basin over 0.1 s in practice) whatever the start, so the value does not
+    // depend on where the scene lies (test_invariance, 1e-6 m).
+    detail::polish(p, 1.0, best, best_f);
   }
   res.min_distance_m = best;
   res.track = best_track;

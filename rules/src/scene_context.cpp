@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "cf/base/polygon_hash.hpp"
 #include "cf/geometry/buckets.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
@@ -32,21 +33,8 @@ bool same_polygons(const std::vector<cf::PolygonWithHoles2>& a, const std::vecto
 }
 
 std::uint64_t polygons_hash(const std::vector<cf::PolygonWithHoles2>& polygons) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the coordinates' bytes, one separator per ring
-  auto ring = [&](const cf::Polygon2& r) {
-    for (const auto& v : r.vertices)
-      for (double c : {v.x(), v.y()}) {
-        std::uint64_t bits = 0;
-        std::memcpy(&bits, &c, sizeof bits);
-        h = (h ^ bits) * 1099511628211ull;
-      }
-    h = (h ^ 0x9e3779b97f4a7c15ull) * 1099511628211ull;
-  };
-  for (const auto& p : polygons) {
-    ring(p.outer);
-    for (const auto& r : p.holes) ring(r);
-    h = (h ^ 0x51afd7ed558ccd1bull) * 1099511628211ull;
-  }
+  std::uint64_t h = cf::kFnvOffset;
+  for (const auto& p : polygons) h = (cf::hash_polygon(p, h) ^ 0x51afd7ed558ccd1bull) * 1099511628211ull;  // polygon separator
   return h;
 }
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <unordered_map>
 
+#include "cf/base/polygon_hash.hpp"
 #include "cf/base/sha256.hpp"
 #include "cf/io/native_file.hpp"
 #include "native_json.hpp"
@@ -65,21 +66,7 @@ bool same_polygon(const PolygonWithHoles2& a, const PolygonWithHoles2& b) {
   return true;
 }
 
-std::uint64_t polygon_hash(const PolygonWithHoles2& p) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the coordinates' bytes
-  auto ring = [&](const Polygon2& r) {
-    for (const auto& v : r.vertices)
-      for (double c : {v.x(), v.y()}) {
-        std::uint64_t bits = 0;
-        std::memcpy(&bits, &c, sizeof bits);
-        h = (h ^ bits) * 1099511628211ull;
-      }
-    h = (h ^ 0x9e3779b97f4a7c15ull) * 1099511628211ull;
-  };
-  ring(p.outer);
-  for (const auto& r : p.holes) ring(r);
-  return h;
-}
+std::uint64_t polygon_hash(const PolygonWithHoles2& p) { return cf::hash_polygon(p); }
 
 template <typename T>
 std::optional<std::vector<std::string>> ids_unless_all(const std::vector<T>& scene_items, const std::vector<T>& all) {

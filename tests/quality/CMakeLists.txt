@@ -33,11 +33,12 @@ add_test(NAME label_quality_corpus
           ${CF_QUALITY_GOAL_FLAGGED_SCENES_PCT} ${CF_QUALITY_GOAL_UNSAFE_FALLBACKS_PCT})
 set_tests_properties(label_quality_corpus PROPERTIES FIXTURES_REQUIRED label_corpus LABELS quality-goal)
 
-# Regression bound (no label: runs in CI): the rates measured after the issue 16 label fixes (docs/label-quality.md,
-# 14.3 % of the scenes with a flagged expert counting the informative comfort.nuplan, 22.2 % unsafe fallbacks),
-# rounded up. Lower these as the remaining cases are fixed; the goal itself is label_quality_corpus above.
-set(CF_QUALITY_BOUND_FLAGGED_SCENES_PCT 15 CACHE STRING "label_quality_corpus_regression: experts flagged bound (%)")
-set(CF_QUALITY_BOUND_UNSAFE_FALLBACKS_PCT 23 CACHE STRING "label_quality_corpus_regression: unsafe fallbacks bound (%)")
+# Regression bound (no label: runs in CI): the rates measured after the fifth session's label fixes
+# (docs/label-quality.md: 6.8 % of the scenes with a flagged expert, 0.0 % unsafe fallbacks; before them 14.3 % and
+# 22.2 %), rounded up. Lower these as the remaining cases are fixed; the goal itself is label_quality_corpus above
+# (met for the fallbacks, not for the experts).
+set(CF_QUALITY_BOUND_FLAGGED_SCENES_PCT 7 CACHE STRING "label_quality_corpus_regression: experts flagged bound (%)")
+set(CF_QUALITY_BOUND_UNSAFE_FALLBACKS_PCT 2 CACHE STRING "label_quality_corpus_regression: unsafe fallbacks bound (%)")
 add_test(NAME label_quality_corpus_regression
   COMMAND ${CF_QUALITY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_goal.py ${CF_LABEL_CORPUS_DIR}/quality.json
           ${CF_QUALITY_BOUND_FLAGGED_SCENES_PCT} ${CF_QUALITY_BOUND_UNSAFE_FALLBACKS_PCT})
