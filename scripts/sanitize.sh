@@ -18,7 +18,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 onoff() { [ "${1:-1}" = 1 ] && echo ON || echo OFF; }
 B=build-asan
-SAN="-O1 -g -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
+# -fno-sanitize=vptr: CGAL's arrangements (the drivable union, geometry/src/cgal_polygon.cpp) downcast the nodes of
+# their in-place lists from a base type, which UBSan's vptr check reports inside CGAL's headers
+# (Arrangement_2_iterators.h: "downcast of address ... which does not point to an object of type 'Face'").
+SAN="-O1 -g -fsanitize=address,undefined -fno-sanitize=vptr -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
 launcher=()
 command -v ccache >/dev/null 2>&1 && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache)
 cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SAN -DNDEBUG" \
