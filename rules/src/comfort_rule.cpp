@@ -42,15 +42,7 @@ double comfort_limit(std::size_t q, const Thresholds& t) {
 }
 
 RatioDecision comfort_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t) {
-  RatioDecision d;
-  for (const auto& [qd, value] : evidence) {
-    const auto q = static_cast<std::size_t>(qd);
-    const double ratio = value / comfort_limit(q, t);
-    if (d.quantity < 0 || ratio > d.ratio) {
-      d.ratio = ratio;
-      d.quantity = static_cast<int>(q);
-    }
-  }
+  RatioDecision d = largest_ratio(evidence, t, comfort_limit);
   // Informative unless comfort.blocking: beyond the bound it warns, and only a blocking comfort rule fails.
   if (d.quantity >= 0) d.verdict = d.ratio > 1.0 ? (t.comfort.blocking ? Verdict::kFail : Verdict::kWarn) : Verdict::kPass;
   return d;

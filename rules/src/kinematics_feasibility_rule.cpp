@@ -49,15 +49,7 @@ double kinematics_limit(std::size_t q, const Thresholds& t) {
 }
 
 RatioDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t) {
-  RatioDecision d;
-  for (const auto& [qd, value] : evidence) {
-    const auto q = static_cast<std::size_t>(qd);
-    const double ratio = value / kinematics_limit(q, t);
-    if (d.quantity < 0 || ratio > d.ratio) {
-      d.ratio = ratio;
-      d.quantity = static_cast<int>(q);
-    }
-  }
+  RatioDecision d = largest_ratio(evidence, t, kinematics_limit);
   if (d.quantity >= 0) d.verdict = d.ratio > 1.0 ? Verdict::kFail : Verdict::kPass;
   return d;
 }

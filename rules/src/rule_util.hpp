@@ -89,6 +89,21 @@ struct RatioDecision {
   double ratio = 0.0;  ///< largest value / limit
   int quantity = -1;   ///< index of that quantity
 };
+/// The largest value / limit over (quantity index, value) evidence pairs, limit = limit_of(quantity, t); the
+/// verdict is left for the rule to set (quantity < 0: no evidence).
+inline RatioDecision largest_ratio(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t,
+                                   double (*limit_of)(std::size_t, const Thresholds&)) {
+  RatioDecision d;
+  for (const auto& [qd, value] : evidence) {
+    const auto q = static_cast<std::size_t>(qd);
+    const double ratio = value / limit_of(q, t);
+    if (d.quantity < 0 || ratio > d.ratio) {
+      d.ratio = ratio;
+      d.quantity = static_cast<int>(q);
+    }
+  }
+  return d;
+}
 RatioDecision kinematics_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t);
 /// Per-quantity maxima of a trajectory's valid samples in [0, horizon_us] (see the rule file for the model).
 /// Throws std::invalid_argument on a non-finite sample or non-increasing times.
