@@ -7,9 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
 bash scripts/build.sh
-# Tests labelled quality-goal (label_quality_corpus: the label-quality goal of issue 16, tests/quality/CMakeLists.txt)
-# are left out until the label fixes are merged; CF_CTEST_EXCLUDE_LABELS= (empty) runs everything.
-exclude=${CF_CTEST_EXCLUDE_LABELS-quality-goal}
+# CF_CTEST_EXCLUDE_LABELS=LABEL leaves tests with a ctest label out (none by default; the label-quality goal of
+# issue 16, label_quality_corpus, runs with the others since it is met).
+exclude=${CF_CTEST_EXCLUDE_LABELS-}
 ctest --test-dir build --output-on-failure -j2 ${exclude:+-LE "$exclude"}
 if [ "${CF_CI_FUZZ:-1}" = 1 ]; then
   bash scripts/fuzz.sh "${CF_CI_FUZZ_SECONDS:-20}"

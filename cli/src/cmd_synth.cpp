@@ -184,6 +184,7 @@ int run_synth(SynthArgs& a) {
     j["lanes"] = s.lanes;
     j["traffic_lights"] = s.traffic_lights;
     j["xodr_marked_lanes"] = s.xodr_marked_lanes;
+    j["xodr_lane_change_restrictions"] = s.xodr_lane_change_restrictions;
     j["output"] = a.output;
     j["wall_s"] = wall;
     j["scenes_per_s"] = wall > 0 ? s.scenes / wall : 0.0;

@@ -4,8 +4,9 @@
 // thresholds.clearance.min_clearance_m. A swept contact (overlap found between dense states) with ANY agent,
 // static obstacles included, sets the measured clearance to 0, which always fails (the threshold is > 0).
 // Reactive followers (reactive.hpp) are measured on their per-candidate tracks. Every contact is classified
-// as nuPlan classifies collisions; with reactive.enabled = 0 (pure log replay) stopped-ego and rear contacts
-// are not the ego's fault, so those agents are left out and the check is repeated without them.
+// as nuPlan classifies collisions; stopped-ego and rear contacts with an agent replayed from its log (every
+// agent under reactive.enabled = 0, the non-followers otherwise) are not the ego's fault, so those agents are
+// left out and the check is repeated without them; a reactive follower's contact always counts.
 // While the ego stands (|v| <= clearance.stationary_speed_mps at a dense state) the distance is not counted: an
 // agent that passes a standing ego closer than the threshold is that agent's doing (as nuPlan does not count a
 // collision with a stopped ego against it). Contacts count at every state; an interval with one moving end
@@ -209,7 +210,6 @@ class ClearanceRule final : public Rule {
     std::vector<char> excluded(geo.agents().size(), 0);
     if (ctx.overlay)
       for (const auto& rt : ctx.overlay->tracks()) excluded[rt.agent] = 1;
-    const bool log_replay = ctx.thresholds.reactive.enabled == 0;
     std::vector<RuleResult::Contact> ignored;
     // States at which the ego moves (null: all of them, the common case).
     std::vector<char> moving(ctx.rollout.states.size(), 1);
@@ -228,12 +228,15 @@ class ClearanceRule final : public Rule {
       c.t_us = *ev.contact_us;
       c.type = contact_type(ctx, rt ? rt->track : geo.agent_track(ci), c.t_us);
       c.reactive = rt != nullptr;
-      c.at_fault = !(log_replay && (c.type == "stopped_ego" || c.type == "active_rear"));
+      // nuPlan's at-fault rule for every agent replayed from its log (all of them under log replay): it does not
+      // react to the counterfactual ego, so its contacts with a stopped ego or from behind are the log's doing.
+      // A reactive follower's contact always counts: the ego braked harder than the follower could answer.
+      c.at_fault = c.reactive || !(c.type == "stopped_ego" || c.type == "active_rear");
       if (c.at_fault) {
         r.contacts.push_back(std::move(c));
         break;
       }
-      excluded[ci] = 1;  // not the ego's fault under log replay: leave this agent out and look again
+      excluded[ci] = 1;  // not the ego's fault: leave this agent out and look again
       ignored.push_back(std::move(c));
     }
     for (auto& c : ignored) r.contacts.push_back(std::move(c));
@@ -250,7 +253,7 @@ class ClearanceRule final : public Rule {
     }
     std::string ignored_text;
     for (const auto& c : r.contacts)
-      if (!c.at_fault) ignored_text += "; ignored " + c.type + " contact with " + c.agent_id + " (log replay)";
+      if (!c.at_fault) ignored_text += "; ignored " + c.type + " contact with " + c.agent_id + " (logged motion)";
     if (standing == moving.size() && !ev.contact_us) {
       r.verdict = Verdict::kNotApplicable;
       r.measured = detail::kInf;

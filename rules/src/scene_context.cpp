@@ -523,18 +523,38 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   }
 
   // Pedestrian / cyclist conflict zones.
+  c.build_crosswalk_zones(scene, t);
+  c.build_swept_path_zones(scene, t);
+  return c;
+}
+
+namespace {
+
+bool is_vru(AgentClass k) { return k == AgentClass::kPedestrian || k == AgentClass::kCyclist; }
+
+double ego_yaw_t0(const cf::scene::Scene& scene) {
+  return scene.ego.history.empty() ? 0.0 : scene.ego.current().pose.yaw_rad;
+}
+
+}  // namespace
+
+void SceneContext::build_crosswalk_zones(const cf::scene::Scene& scene, const Thresholds& t) {
+  // Zone (a): the part of a crosswalk a VRU occupies while it uses it (cf::scene::uses_crosswalk: cyclists only
+  // while crossing the ego's direction; docs/rules.md).
   const auto& pc = t.pedestrian_conflict;
-  auto is_vru = [](AgentClass k) { return k == AgentClass::kPedestrian || k == AgentClass::kCyclist; };
+  const auto& ro = t.rollout;
   const std::int64_t time_buffer_us = cf::scene::seconds_to_us(pc.time_buffer_s);
+  const double ego_yaw = ego_yaw_t0(scene);
   for (const auto& cw : scene.map.crosswalks) {
     if (cw.polygon.vertices.size() < 3) continue;
-    for (std::size_t i = 0; i < c.agents_.size(); ++i) {
-      if (!is_vru(c.agents_[i].cls)) continue;
-      // The VRU's boxes while it touches the crosswalk, widened by the buffer: the occupied part.
-      const auto& boxes = c.tracks_[i].boxes;
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      if (!is_vru(agents_[i].cls)) continue;
+      // The VRU's boxes while it uses the crosswalk, widened by the buffer: the occupied part.
+      const auto& boxes = tracks_[i].boxes;
       std::vector<Eigen::Vector2d> pts;
       std::size_t k_first = boxes.size(), k_last = 0;
       for (std::size_t k = 0; k < boxes.size(); ++k) {
+        if (!cf::scene::uses_crosswalk(agents_[i].cls, boxes[k].yaw_rad, ego_yaw, pc.crossing_min_angle_rad)) continue;
         if (!cf::geometry::intersects(boxes[k], cw.polygon)) continue;
         k_first = std::min(k_first, k);
         k_last = k;
@@ -546,25 +566,30 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       if (k_first == boxes.size()) continue;
       VruZone z;
       z.id = "crosswalk:" + cw.id;
-      z.agent_id = c.agents_[i].id;
+      z.agent_id = agents_[i].id;
       z.polygon.vertices = detail::clip_to_convex(cw.polygon.vertices, cf::scene::convex_hull(std::move(pts)));
       if (z.polygon.vertices.size() < 3) continue;
       z.box = aabb_of(z.polygon.vertices);
       z.t_from_us = static_cast<std::int64_t>(k_first) * ro.substep_us - time_buffer_us;
       z.t_to_us = static_cast<std::int64_t>(k_last) * ro.substep_us + time_buffer_us;
-      c.vru_zones_.push_back(std::move(z));
+      vru_zones_.push_back(std::move(z));
     }
   }
-  const double ego_yaw = scene.ego.history.empty() ? 0.0 : scene.ego.current().pose.yaw_rad;
+}
+
+void SceneContext::build_swept_path_zones(const cf::scene::Scene& scene, const Thresholds& t) {
+  // Zone (b): the swept path of every moving VRU crossing the ego's direction at t0, per 0.5 s interval.
+  const auto& pc = t.pedestrian_conflict;
+  const auto& ro = t.rollout;
+  const std::int64_t time_buffer_us = cf::scene::seconds_to_us(pc.time_buffer_s);
+  const double ego_yaw = ego_yaw_t0(scene);
   const std::size_t per_sample = static_cast<std::size_t>(ro.sample_us / ro.substep_us);
-  for (std::size_t i = 0; i < c.agents_.size(); ++i) {
-    const auto& g = c.agents_[i];
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    const auto& g = agents_[i];
     if (!is_vru(g.cls) || !(std::abs(g.speed_t0_mps) > pc.moving_speed_mps)) continue;
-    const double heading = g.box_t0.yaw_rad + (g.speed_t0_mps < 0 ? std::numbers::pi : 0.0);
-    const double diff = std::abs(wrap_angle(heading - ego_yaw));
-    if (!(diff > pc.crossing_min_angle_rad && diff < std::numbers::pi - pc.crossing_min_angle_rad)) continue;
+    if (!cf::scene::crosses_heading(g.box_t0.yaw_rad, ego_yaw, pc.crossing_min_angle_rad)) continue;
     // Swept path: the hull of the boxes over each sample interval (conservative for turning VRUs).
-    const auto& boxes = c.tracks_[i].boxes;
+    const auto& boxes = tracks_[i].boxes;
     for (std::size_t k0 = 0; k0 + 1 < boxes.size(); k0 += per_sample) {
       std::vector<Eigen::Vector2d> pts;
       for (std::size_t k = k0; k <= std::min(k0 + per_sample, boxes.size() - 1); ++k)
@@ -577,10 +602,9 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
       z.box = aabb_of(z.polygon.vertices);
       z.t_from_us = static_cast<std::int64_t>(k0) * ro.substep_us - time_buffer_us;
       z.t_to_us = static_cast<std::int64_t>(std::min(k0 + per_sample, boxes.size() - 1)) * ro.substep_us + time_buffer_us;
-      c.vru_zones_.push_back(std::move(z));
+      vru_zones_.push_back(std::move(z));
     }
   }
-  return c;
 }
 
 }  // namespace cf::rules

@@ -198,5 +198,41 @@ TEST(FallbackSearch, NoSafeOptionIsRecordedAndCounted) {
   EXPECT_EQ(js["unsafe_fallback_tuples"], sum.unsafe_fallback_tuples);
 }
 
+TEST(FallbackSearch, TheEmergencyStopHoldsALineTheJerkLimitedStopsOverrun) {
+  // 4.58 m/s with a red line 3.45 m ahead of the front bumper (the SUMO ego of spider_s4_t000400_veh31, label
+  // corpus seed 4 with 8 seeds): the stop-line rule lets the ego use v^2 / (2 * 4.05) = 2.59 m of the margin,
+  // so its bumper must stay 0.86 m before the line. Building the braking at 5 m/s^3, every stop overruns it;
+  // the emergency stop (6 m/s^2 reached at 20 m/s^3, held to standstill) stops 1.04 m before it.
+  const double line_x = 2.4 + 3.45;
+  scene::Scene s = three_lane_scene({.ego_speed_mps = 4.58});
+  testing::add_signal_stop_line(s, line_x, -1);
+  const auto options = fallback_options(compute_scene_cues(s));
+  auto front_max = [](const Fallback& fb) {
+    double x = -1e9;
+    for (const auto& p : fb.candidate.trajectory.pose) x = std::max(x, p.position.x() + 2.4);
+    return x;
+  };
+  const double keepable_gap = 3.45 - 4.58 * 4.58 / (2.0 * 4.05);
+  const Fallback* emergency = nullptr;
+  for (const auto& fb : options) {
+    expect_monotone_stop_profile(fb, to_string(fb.option));
+    if (fb.option == FallbackOption::kMaxBrakingStop) {
+      emergency = &fb;
+      continue;
+    }
+    EXPECT_GT(front_max(fb), line_x - keepable_gap) << to_string(fb.option);  // jerk-limited: overruns
+    EXPECT_EQ(fb.candidate.limits.max_jerk_mps3, PlannerOptions{}.limits.max_jerk_mps3);
+  }
+  ASSERT_NE(emergency, nullptr);
+  EXPECT_EQ(emergency->candidate.limits.max_jerk_mps3, PlannerOptions{}.emergency_jerk_mps3);  // recorded
+  EXPECT_LE(front_max(*emergency), line_x - keepable_gap);
+  EXPECT_NEAR(line_x - front_max(*emergency), 1.04, 0.05);
+  // The search keeps it, and the fallback is safe.
+  const auto t = first_rejected(s);
+  ASSERT_FALSE(t.is_null());
+  EXPECT_EQ(t["fallback"]["option"], "max_braking_stop") << t["fallback"].dump();
+  EXPECT_TRUE(t["fallback_safe"].get<bool>()) << t["fallback"].dump();
+}
+
 }  // namespace
 }  // namespace cf::core

@@ -225,11 +225,19 @@ TEST(Contacts, ClassesFollowNuPlan) {
     ASSERT_FALSE(r.contacts.empty());
     EXPECT_EQ(r.contacts[0].type, "stopped_ego");
     EXPECT_FALSE(r.contacts[0].at_fault);
-    // With reactive followers (the default) a stopped-ego contact with a non-follower counts.
+    // With reactive followers (the default) the crossing car is no follower: it is replayed from its log and does
+    // not react to the ego, so the same at-fault rule applies (the contact is recorded, it does not count).
     const RuleResult r2 = result(run(s, braking(0.0, 0.0)).report, "safety.clearance");
     ASSERT_FALSE(r2.contacts.empty());
-    EXPECT_TRUE(r2.contacts[0].at_fault);
-    EXPECT_EQ(r2.verdict, Verdict::kFail);
+    EXPECT_EQ(r2.contacts[0].type, "stopped_ego");
+    EXPECT_FALSE(r2.contacts[0].reactive);
+    EXPECT_FALSE(r2.contacts[0].at_fault);
+    EXPECT_NE(r2.verdict, Verdict::kFail) << r2.detail;
+    // The same car driving into the side of an ego creeping at 0.3 m/s: active_lateral, the ego's business.
+    const RuleResult r3 = result(run(s, braking(0.3, 0.0)).report, "safety.clearance");
+    ASSERT_FALSE(r3.contacts.empty());
+    EXPECT_TRUE(r3.contacts[0].at_fault) << r3.contacts[0].type;
+    EXPECT_EQ(r3.verdict, Verdict::kFail);
   }
   // Lateral: a car alongside in the next lane swerves into the moving ego's side.
   {

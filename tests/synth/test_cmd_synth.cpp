@@ -167,6 +167,49 @@ TEST_F(CmdSynth, OpenDriveRoadMarksAreJoinedByOriginalId) {
   EXPECT_GT(driving, 0);
 }
 
+// netgenerate's turnarounds are left out (--no-turnarounds, docs/sumo.md): SUMO drove them at 8-10 m/s on a
+// 3-4 m radius. The generated networks' maps have no U-turn lane; every turn is still there.
+TEST_F(CmdSynth, GeneratedNetworksHaveNoTurnarounds) {
+  for (const std::string net : {"grid", "spider"}) {
+    const CmdRun r = cfgen("synth --net " + net + " --seed 3 --scenes 1 -q -o \"" + (dir_ / net).string() + "\"");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    std::ifstream in(dir_ / net / (net + ".map.json"));
+    ASSERT_TRUE(in.good()) << net;
+    const auto map = nlohmann::json::parse(in);
+    std::map<std::string, int> turns;
+    for (const auto& l : map.at("lanes"))
+      if (l.contains("turn") && !l.at("turn").is_null()) ++turns[l.at("turn").get<std::string>()];
+    EXPECT_EQ(turns.count("uturn"), 0u) << net;
+    EXPECT_GT(turns["left"], 0) << net;
+    EXPECT_GT(turns["right"], 0) << net;
+    EXPECT_GT(turns["straight"], 0) << net;
+  }
+}
+
+// netconvert imports no lane-change restriction from OpenDRIVE road marks, so synth writes them from the joined
+// marks: e6mini's solid lane lines become changeLeft/changeRight restrictions, and SUMO's cars no longer change
+// lanes across them. Seed 1 with the label corpus's options gave 2 expert tuples failing map.solid_boundary (SUMO
+// overtaking across a solid line) before the restrictions were written; now every expert passes it.
+TEST_F(CmdSynth, OpenDriveSolidMarksBecomeLaneChangeRestrictions) {
+  const std::string xodr = std::string(CF_SHARED_DIR) + "/data/esmini/resources/xodr/e6mini.xodr";
+  const CmdRun r = cfgen("synth --net \"" + xodr + "\" --seed 1 --scenes 8 --density 3 --warmup 40 --interval 4 "
+                         "--egos-per-time 2 --json -q -o \"" + (dir_ / "e").string() + "\" --then-generate \"" +
+                         (dir_ / "e.jsonl").string() + "\"");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto sum = nlohmann::json::parse(r.out);
+  EXPECT_GT(sum.at("xodr_lane_change_restrictions").get<int>(), 0) << r.out;
+  std::ifstream in(dir_ / "e.jsonl");
+  int experts = 0;
+  for (std::string line; std::getline(in, line);) {
+    const auto t = nlohmann::json::parse(line);
+    if (t.at("origin") != "reference") continue;
+    ++experts;
+    for (const auto& rule : t.at("rules"))
+      if (rule.at("rule") == "map.solid_boundary") EXPECT_NE(rule.at("verdict"), "fail") << t.at("tuple_id") << rule.dump();
+  }
+  EXPECT_EQ(experts, 8);
+}
+
 // Issue 17: the shared-map form (default) and --embed-map give byte-identical tuples; the reference form is
 // smaller; a missing map file or a changed map is a diagnostic naming the scene file, the pointer and the map
 // path, exit 1, and with --skip-invalid the scene is skipped and counted.

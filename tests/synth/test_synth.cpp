@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -278,11 +279,12 @@ TEST_F(SynthGrid, RedLightMakesOvertakeNonExecutable) {
   const cf::core::Generator gen(go);
   int red_approaches = 0, overtakes = 0, crossing = 0;
   for (const auto& s : scenes_) {
-    // Does the ego approach a red stop line on its own lane?
-    const std::string& lane0 = s.route.lane_ids.front();
+    // Does the ego approach a red stop line on its route (with --turn-lanes an edge is split 40 m before the
+    // junction, and the line is on the last piece)?
     bool red_ahead = false;
+    const auto& route = s.route.lane_ids;
     for (const auto& sl : s.map.stop_lines) {
-      if (sl.lane_ids.front() != lane0 || !sl.signal_id) continue;
+      if (!sl.signal_id || std::find(route.begin(), route.end(), sl.lane_ids.front()) == route.end()) continue;
       const cf::scene::Signal* sig = s.map.find_signal(*sl.signal_id);
       ASSERT_NE(sig, nullptr);
       const Eigen::Vector2d mid = 0.5 * (sl.line[0] + sl.line[1]);

@@ -15,9 +15,16 @@ constexpr double kFirmDecel_mps2 = 4.0;
 
 /// Stopping distance of the reference point at constant deceleration `decel` after a jerk-limited brake
 /// application, plus the release reserve (as free_stop_distance computes it).
-double stop_distance(const SceneCues& c, const PlannerOptions& o, double decel) {
+double stop_distance(const SceneCues& c, const PlannerOptions& o, double decel, double jerk) {
   const double v = c.ego_speed_mps;
-  return v * v / (2.0 * decel) + v * decel / (2.0 * o.limits.max_jerk_mps3) + o.stop_reserve_m;
+  return v * v / (2.0 * decel) + v * decel / (2.0 * jerk) + o.stop_reserve_m;
+}
+
+/// The longitudinal limits an option brakes with: the emergency stop builds its braking at the emergency jerk.
+LongitudinalLimits option_limits(FallbackOption option, const PlannerOptions& o) {
+  LongitudinalLimits lim = o.limits;
+  if (option == FallbackOption::kMaxBrakingStop) lim.max_jerk_mps3 = std::max(lim.max_jerk_mps3, o.emergency_jerk_mps3);
+  return lim;
 }
 
 /// Where the option aims to stand still (reference-point arc length), with the reason and bumper limit.
@@ -55,7 +62,7 @@ std::optional<StopTarget> stop_target(const SceneCues& c, FallbackOption option,
     case FallbackOption::kMaxBrakingStop: {
       const double decel = option == FallbackOption::kFirmStop ? std::min(kFirmDecel_mps2, o.limits.max_decel_mps2)
                                                                : o.limits.max_decel_mps2;
-      st.s_m = s0 + stop_distance(c, o, decel);
+      st.s_m = s0 + stop_distance(c, o, decel, option_limits(option, o).max_jerk_mps3);
       if (hp) st.s_m = std::min(hp->s_m, *st.s_m);
       else st.reason = "free road";
       return st;
@@ -85,7 +92,7 @@ std::optional<Fallback> build_fallback_option(const SceneCues& c, FallbackOption
   Candidate& cand = fb.candidate;
   cand.class_id = "fallback";
   cand.maneuver = ManeuverComponent::kFollowRoute;
-  cand.limits = o.limits;
+  cand.limits = option_limits(option, o);
   cand.curvature_max_inv_m = o.curvature_max_inv_m;
   cand.intent.route_lane_id = c.ego_lane ? std::optional<std::string>(c.ego_lane->lane_id) : std::nullopt;
   fb.stop_reason = target->reason;
@@ -104,8 +111,13 @@ std::optional<Fallback> build_fallback_option(const SceneCues& c, FallbackOption
                                   c.footprint.ref_to_center_m + 0.5 * c.footprint.length_m));
   }
   // From the ego's braking at t0 if it brakes (never from an acceleration: the speed must not increase).
-  const SpeedProfile prof = integrate_speed_profile(c.ego_speed_mps, min_law(laws), o.limits, integration_options(o),
-                                                    std::min(0.0, c.ego_accel_mps2));
+  // The strongest option is an emergency stop: the brake builds up at the emergency jerk and is held to
+  // standstill (no comfortable release, which at 6 m/s^2 and 5 m/s^3 gives away 3.6 m/s of speed to a falling
+  // deceleration).
+  IntegrationOptions io = integration_options(o);
+  if (option == FallbackOption::kMaxBrakingStop) io.jerk_limited_release = false;
+  const SpeedProfile prof =
+      integrate_speed_profile(c.ego_speed_mps, min_law(laws), cand.limits, io, std::min(0.0, c.ego_accel_mps2));
   const LateralPlan lat = settle_plan(c, s0, c.ego_d_m, c.ego_heading_error_rad, o);
   cand.trajectory = sample_trajectory(c, c.route_path, s0, lat, prof);
   cand.note = option == FallbackOption::kNearestSafeStop

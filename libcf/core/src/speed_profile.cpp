@@ -34,7 +34,7 @@ SpeedProfile integrate_speed_profile(double v0_mps, const AccelLaw& law, const L
     // releasing from a at the jerk bound is a^2 / (2 j)).
     // Once started, the release continues until standstill (or until the law asks for acceleration).
     if (a_des > 0.0 || st.a_mps2 >= 0.0) releasing = false;
-    if (a_des <= 0.0 && st.a_mps2 < 0.0 &&
+    if (opt.jerk_limited_release && a_des <= 0.0 && st.a_mps2 < 0.0 &&
         (releasing || st.v_mps <= st.a_mps2 * st.a_mps2 / (2.0 * lim.max_jerk_mps3))) {
       a_des = 0.0;
       releasing = true;

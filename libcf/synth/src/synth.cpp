@@ -191,6 +191,9 @@ class Synthesis {
       auto joined = detail::join_opendrive_markings(pm_, o_.net_file, o_.net_file);
       if (!joined) return joined.diagnostics();
       summary_.xodr_marked_lanes = *joined;
+      auto restricted = detail::write_lane_change_restrictions(pm_, net_path_);
+      if (!restricted) return restricted.diagnostics();
+      summary_.xodr_lane_change_restrictions = *restricted;
     }
     summary_.net_name = net_name_;
     if (o_.on_network_map) {
@@ -280,7 +283,8 @@ class Synthesis {
     }
     base.insert(base.end(), {"-L", "2", "--default.lanewidth", "3.2", "-S", "13.89", "-j", "priority",
                              "--sidewalks.guess", "true", "--crossings.guess", "true", "--turn-lanes", "1",
-                             "--turn-lanes.length", "40", "--seed", seed, "--no-warnings", "true"});
+                             "--turn-lanes.length", "40", "--no-turnarounds", "true", "--default.junctions.radius", "8",
+                             "--seed", seed, "--no-warnings", "true"});
     // Pass 1 without lights finds the inner junctions; pass 2 puts lights on them.
     auto pass1 = base;
     pass1.insert(pass1.end(), {"-o", net_path_});

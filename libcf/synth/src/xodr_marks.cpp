@@ -10,6 +10,8 @@
 #include <limits>
 #include <sstream>
 
+#include <pugixml.hpp>
+
 #include "cf/io/opendrive.hpp"
 
 namespace cf::synth::detail {
@@ -86,6 +88,36 @@ cf::Result<int> join_opendrive_markings(PreparedMap& pm, const std::string& xodr
     ++joined;
   }
   return joined;
+}
+
+cf::Result<int> write_lane_change_restrictions(const PreparedMap& pm, const std::string& net_path) {
+  auto fail = [&](const std::string& msg) {
+    return std::vector<Diagnostic>{Diagnostic{Severity::kError, net_path, 0, 0, "", msg}};
+  };
+  pugi::xml_document doc;
+  if (const auto r = doc.load_file(net_path.c_str(), pugi::parse_default, pugi::encoding_utf8); !r)
+    return fail(std::string("cannot read the SUMO network to add lane-change restrictions: ") + r.description());
+  int restricted = 0;
+  for (pugi::xml_node e : doc.child("net").children("edge")) {
+    if (*e.attribute("function").as_string() != '\0') continue;  // internal, crossing, walking area
+    for (pugi::xml_node l : e.children("lane")) {
+      const auto it = pm.lanes.find(l.attribute("id").as_string());
+      if (it == pm.lanes.end()) continue;
+      const scene::Lane& lane = it->second;
+      // The lane's boundaries run in its travel direction: it lies right of its left boundary and left of its
+      // right boundary.
+      const bool no_left = scene::crossing_forbidden(lane.left.marking, /*from_left=*/false);
+      const bool no_right = scene::crossing_forbidden(lane.right.marking, /*from_left=*/true);
+      for (const auto& [forbidden, name] : {std::pair{no_left, "changeLeft"}, std::pair{no_right, "changeRight"}}) {
+        if (!forbidden) continue;
+        (l.attribute(name) ? l.attribute(name) : l.append_attribute(name)).set_value("emergency");
+        ++restricted;
+      }
+    }
+  }
+  if (!doc.save_file(net_path.c_str(), "    ", pugi::format_default, pugi::encoding_utf8))
+    return fail("cannot write the SUMO network with lane-change restrictions");
+  return restricted;
 }
 
 }  // namespace cf::synth::detail

@@ -163,8 +163,13 @@ case(R, "stopped_ego_passed", "the ego stops at 8 m/s^2 (1.25 s); then a car pas
      braking(0, 10, 8), {"verdict": "pass", "first_violation_us": None})
 s = base_scene("clearance_standing_contact", ego_v=0.0)
 s["agents"] = [agent("oncoming", "vehicle", 15.0, 0.0, math.pi, 10.0)]
-case(R, "standing_ego_contact", "the ego stands; an oncoming car drives into it: the contact counts", s,
-     straight(0, 0, 0), {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9})
+case(R, "standing_ego_contact", "the ego stands; an oncoming car (replayed from its log, not a follower) drives "
+     "into it: a stopped-ego contact, recorded but not the ego's fault (nuPlan), so nothing is counted", s,
+     straight(0, 0, 0), {"verdict": "not_applicable"})
+s = base_scene("clearance_moving_contact", ego_v=1.0)
+s["agents"] = [agent("oncoming", "vehicle", 15.0, 0.0, math.pi, 10.0)]
+case(R, "moving_ego_contact", "the same oncoming car into an ego creeping at 1 m/s: the contact counts", s,
+     straight(0, 0, 1.0), {"verdict": "fail", "measured": 0.0, "tolerance": 1e-9})
 
 # ---------------------------------------------------------------- safety.ttc (1.50 s)
 R = "safety.ttc"
@@ -544,6 +549,17 @@ case(R, "pass", "waits before the occupied crosswalk", crosswalk_scene("ped_pass
 s = crosswalk_scene("ped_far_kerb", 16.0, 10.0); s["agents"][0]["state"]["pose"][1] = 8.5
 case(R, "far_kerb", "a pedestrian waiting at the far kerb (5 m from l1) does not make l1's part of the crosswalk a conflict",
      s, straight(16.0, 0.0, 10.0), {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
+s = crosswalk_scene("cyclist_crossing", 16.0, 5.0)
+s["agents"] = [agent("bike", "cyclist", 22.0, 2.5, math.pi / 2, 0.0, 1.6, 0.65)]
+tr = straight(16.0, 0.0, 5.0)
+case(R, "cyclist_crossing", "a cyclist standing on the crosswalk across the road (heading 90 deg to the ego) "
+     "occupies it like a pedestrian: entering at 5 m/s fails", s, tr,
+     {"verdict": "fail", "measured": 5.0, "tolerance": 1e-6,
+      "first_violation_us": first_time(tr, lambda p, vv: p[0] + REF_TO_FRONT >= 20.0), "first_violation_tolerance_us": 0})
+s = crosswalk_scene("cyclist_along_road", 16.0, 5.0)
+s["agents"] = [agent("bike", "cyclist", 18.0, 3.5, 0.0, 4.0, 1.6, 0.65)]
+case(R, "cyclist_along_road", "a cyclist riding in l2 beside the ego over the crosswalk (parallel, 3.5 m beside) is a "
+     "road user, not a crosswalk user: no conflict zone", s, straight(16.0, 0.0, 5.0), {"verdict": "not_applicable"})
 s = base_scene("ped_swept")
 s["agents"] = [agent("walker", "pedestrian", 30.0, -6.5, math.pi / 2, 1.5, 0.5, 0.5)]
 case(R, "crossing_swept_path", "drives through the swept path of a crossing pedestrian at 10 m/s", s,

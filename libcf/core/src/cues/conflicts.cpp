@@ -57,6 +57,8 @@ void crosswalk_conflicts(const CueInputs& in, SceneCues& c) {
     for (const auto& t : in.agents) {
       if (!is_vru(t.agent->cls)) continue;
       const Occupancy o = occupancy(t, [&](const AgentSample& smp) {
+        if (!scene::uses_crosswalk(t.agent->cls, smp.pose.yaw_rad, c.ego_pose.yaw_rad, in.opt.vru_crossing_min_angle_rad))
+          return false;
         return geometry::contains(cw.polygon, smp.pose.position) ||
                geometry::distance(geometry::OrientedBox{smp.pose.position, smp.pose.yaw_rad, 0.5 * t.agent->length_m,
                                                         0.5 * t.agent->width_m},

@@ -52,7 +52,7 @@ struct RuleResult {
     bool reactive = false;  ///< the agent was a reactive follower (its motion differed from its log)
     bool at_fault = true;   ///< counted against the ego (always with reactive followers; see docs/rules.md)
   };
-  std::vector<Contact> contacts;  ///< counted contact first, then ignored ones (log replay), at most one per agent
+  std::vector<Contact> contacts;  ///< counted contact first, then ignored ones (logged agents' stopped-ego / rear contacts), at most one per agent
 };
 
 /// What the candidate intends to do, as far as the rules need to know.

@@ -190,6 +190,8 @@ class SceneContext {
   };
   LaneGrid lane_grid_;
   void build_lane_grid();
+  void build_crosswalk_zones(const cf::scene::Scene& scene, const Thresholds& t);
+  void build_swept_path_zones(const cf::scene::Scene& scene, const Thresholds& t);
   std::vector<BoundaryGeo> boundaries_;
   std::vector<FollowerGeo> followers_;
   std::vector<StopLineGeo> stop_lines_;

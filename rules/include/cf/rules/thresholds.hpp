@@ -13,6 +13,8 @@
 #include <cstdint>
 #include <numbers>
 
+#include "cf/scene/scene.hpp"
+
 namespace cf::rules {
 
 /// Ego footprint rollout grid (structural).
@@ -84,7 +86,7 @@ struct PedestrianConflictConfig {
   double max_speed_mps = 0.50;            ///< Algorithm 1 line 25: "ego speed exceeds 0.50 m/s"
   double moving_speed_mps = 0.3;          ///< a VRU faster than this at t0 is moving (its swept path is a zone);
                                           ///< paper Sec. 4.1 v_stop = 0.3 m/s, structural
-  double crossing_min_angle_rad = std::numbers::pi / 6.0;  ///< a moving VRU is crossing when its heading differs
+  double crossing_min_angle_rad = cf::scene::kVruCrossingMinAngle_rad;  ///< a moving VRU is crossing when its heading differs
                                           ///< from the ego heading at t0 by more than this and less than
                                           ///< pi minus this (30 deg); not in the paper, structural
   double crosswalk_buffer_m = 2.0;        ///< an occupied crosswalk is a conflict zone within this distance of the

@@ -25,7 +25,8 @@ enum class FallbackOption {
   kHoldAtLine,        ///< drive on to the hold point (stop line, conflict entry, obstacle, stopped leader) and hold
   kKeepBehindLeader,  ///< free road with a moving leader: no stop of its own, slow down only as IDM behind it requires
   kFirmStop,          ///< stop as soon as possible at firm braking (4.0 m/s^2, at most PlannerOptions' limit)
-  kMaxBrakingStop,    ///< stop at the planner's braking limit (LongitudinalLimits::max_decel_mps2, 6.0 m/s^2)
+  kMaxBrakingStop,    ///< emergency stop: the planner's braking limit (LongitudinalLimits::max_decel_mps2, 6.0
+                      ///< m/s^2) reached at PlannerOptions::emergency_jerk_mps3 and held to standstill
 };
 /// "nearest_safe_stop", "hold_at_line", "keep_behind_leader", "firm_stop", "max_braking_stop".
 const char* to_string(FallbackOption o);

@@ -49,6 +49,9 @@ struct PlannerOptions {
   double conflict_stop_margin_m = 2.0;  ///< stop this far before a conflict area
   double free_stop_time_s = 3.5;        ///< comfortable stop without an obstacle: within this time ...
   double free_stop_min_decel_mps2 = 1.0;  ///< ... at no less than this deceleration
+  /// Jerk of the emergency stop (FallbackOption::kMaxBrakingStop): the brake builds up to the braking limit
+  /// (6 m/s^2) in 0.3 s, a typical brake-system rise time, and is held to standstill (cfgen's choice).
+  double emergency_jerk_mps3 = 20.0;
   double bypass_lateral_clearance_m = 0.8;  ///< side clearance to the obstacle while bypassing
   double bypass_longitudinal_margin_m = 4.0;  ///< offset reached this far before the obstacle, kept after
   double overtake_return_margin_m = 6.0;  ///< return once the ego rear is this far past the leader front

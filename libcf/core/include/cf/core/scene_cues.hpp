@@ -35,6 +35,9 @@ struct CueOptions {
   double bypass_lateral_clearance_m = 0.8;         ///< side clearance wanted when passing an obstacle
   double bypass_longitudinal_margin_m = 10.0;      ///< bypass band extends this far before/after the obstacle
   double vru_path_margin_m = 1.0;        ///< a VRU within ego half width + this of the path conflicts
+  /// a cyclist on a crosswalk conflicts only while its heading crosses the ego's by more than this
+  /// (cf::scene::uses_crosswalk; the rule's pedestrian_conflict.crossing_min_angle_rad)
+  double vru_crossing_min_angle_rad = scene::kVruCrossingMinAngle_rad;
   double turn_reach_extra_m = 20.0;      ///< turns are "upcoming" within nominal speed * horizon + this
 };
 

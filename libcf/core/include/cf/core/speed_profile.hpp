@@ -49,11 +49,15 @@ struct IntegrationOptions {
   /// Below this speed with a non-positive command the vehicle is held at standstill (v = 0, a = 0).
   /// Small, so that the brake release (see integrate_speed_profile) has brought a close to 0 by then.
   double standstill_mps = 0.001;
+  /// Release the brake at the jerk bound before standstill (a comfortable landing). false: the brake is held
+  /// until the car stands, as in an emergency stop (the jerk at standstill is then not limited).
+  bool jerk_limited_release = true;
 };
 
 /// Integrates v' = a, a' = clamp((a_des - a)/dt, +-jerk) from (v0, a0) with a_des = clamp(law(state),
 /// -decel_max, accel_max); v never becomes negative. While braking, the brake is released at the jerk bound
-/// once v <= a^2 / (2 jerk), so the vehicle comes to rest with a ~ 0 (no jerk spike at standstill). Throws std::invalid_argument for non-positive steps
+/// once v <= a^2 / (2 jerk), so the vehicle comes to rest with a ~ 0 (no jerk spike at standstill; not with
+/// `jerk_limited_release` false). Throws std::invalid_argument for non-positive steps
 /// or a step that does not divide the output step.
 /// a0 (the ego's acceleration at t0, clamped to [-decel_max, accel_max]) keeps the acceleration continuous: an
 /// ego already braking at t0 goes on braking instead of starting over from a = 0 at the jerk bound.

@@ -8,6 +8,7 @@
 //  * Poses of boxes (ego and agents) are the BOX CENTRE unless stated otherwise.
 //  * Collections are kept sorted by id (readers sort; `sort_by_id` helps) so outputs are deterministic.
 
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -227,6 +228,25 @@ struct Map {
 // Agents
 
 enum class AgentClass { kVehicle, kPedestrian, kCyclist, kStaticObstacle };
+
+/// Default of the angle beyond which a VRU's heading crosses the ego's (vru.pedestrian_conflict's
+/// `crossing_min_angle_rad`, the cues' `vru_crossing_min_angle_rad`): 30 deg.
+inline constexpr double kVruCrossingMinAngle_rad = 0.52359877559829887;
+
+/// True when `yaw_rad` crosses `ref_yaw_rad`: it differs by more than `min_angle_rad` from both the same and
+/// the opposite direction (so the direction of travel along a box axis does not matter).
+inline bool crosses_heading(double yaw_rad, double ref_yaw_rad, double min_angle_rad) {
+  const double diff = std::abs(wrap_angle(yaw_rad - ref_yaw_rad));
+  return diff > min_angle_rad && diff < 3.14159265358979323846 - min_angle_rad;
+}
+
+/// Whether a VRU state on a crosswalk takes part in that crosswalk's conflict (docs/rules.md,
+/// vru.pedestrian_conflict zone (a), and the planner's crosswalk cue): a pedestrian always; a cyclist only while
+/// its heading crosses the ego's heading at t0. A cyclist riding along the carriageway over a crosswalk (beside
+/// the ego, or waiting at the stop line next to it) is a road user like a car, not a crosswalk user.
+inline bool uses_crosswalk(AgentClass cls, double yaw_rad, double ego_yaw_rad, double min_angle_rad) {
+  return cls != AgentClass::kCyclist || crosses_heading(yaw_rad, ego_yaw_rad, min_angle_rad);
+}
 
 struct Agent {
   std::string id;

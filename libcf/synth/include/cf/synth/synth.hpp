@@ -79,6 +79,7 @@ struct SynthSummary {
   int lanes = 0;                   ///< lanes of the whole network
   int traffic_lights = 0;
   int xodr_marked_lanes = 0;       ///< .xodr input: lanes whose markings come from the file's road marks
+  int xodr_lane_change_restrictions = 0;  ///< .xodr input: lane sides SUMO may not change across (solid marks)
   std::vector<Diagnostic> warnings;  ///< e.g. fewer scenes than requested
 };
 
