@@ -118,6 +118,37 @@ void BM_GenerateBench2DriveFrameAllClassesWritten(benchmark::State& state) {
 }
 BENCHMARK(BM_GenerateBench2DriveFrameAllClassesWritten)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+/// Every scene of a set once per iteration, all classes forced: the same work as the round-robin benchmarks
+/// above over a whole number of passes, so that an instruction count of one iteration (callgrind, which
+/// stops Google Benchmark after its first iteration) covers every scene instead of only the first.
+void run_pass(benchmark::State& state, const std::vector<cf::scene::Scene>& scenes) {
+  cf::core::GeneratorOptions o;
+  o.tool_version = "bench";
+  o.all_classes = true;
+  const cf::core::Generator gen(o);
+  std::size_t tuples = 0;
+  for (auto _ : state) {
+    for (const auto& sc : scenes) {
+      const auto st = gen.run(sc);
+      tuples += st.tuples.size();
+      benchmark::DoNotOptimize(st);
+    }
+  }
+  const auto n = static_cast<double>(state.iterations() * scenes.size());
+  state.counters["scenes_per_s"] = benchmark::Counter(n, benchmark::Counter::kIsRate);
+  state.counters["tuples_per_scene"] = static_cast<double>(tuples) / n;
+}
+void BM_GenerateExampleScenesPassAllClasses(benchmark::State& state) {
+  static const auto scenes = load_examples();
+  run_pass(state, scenes);
+}
+BENCHMARK(BM_GenerateExampleScenesPassAllClasses)->Unit(benchmark::kMillisecond);
+void BM_GenerateBench2DrivePassAllClasses(benchmark::State& state) {
+  static const auto scenes = load_bench2drive();
+  run_pass(state, scenes);
+}
+BENCHMARK(BM_GenerateBench2DrivePassAllClasses)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -13,6 +13,21 @@
 
 namespace cf::geometry {
 
+namespace {
+/// Segments per run box, and the shortest line that gets run boxes (a plain scan is as fast below it).
+constexpr std::size_t kRun = 8;
+constexpr std::size_t kMinIndexed = 24;
+/// A run box this much farther than the best distance cannot hold a segment at or below it: far above the
+/// rounding of a point-segment distance, so the pruned search returns the plain scan's segment.
+constexpr double kRunSlack_m = 1e-6;
+
+double box_distance(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const Eigen::Vector2d& q) {
+  const double dx = std::max({0.0, lo.x() - q.x(), q.x() - hi.x()});
+  const double dy = std::max({0.0, lo.y() - q.y(), q.y() - hi.y()});
+  return std::sqrt(dx * dx + dy * dy);
+}
+}  // namespace
+
 FrenetFrame::FrenetFrame(Polyline2 line) : line_(std::move(line)) {
   if (line_.size() < 2)
     throw GeometryError("FrenetFrame: need >= 2 vertices, got " + std::to_string(line_.size()));
@@ -40,6 +55,21 @@ FrenetFrame::FrenetFrame(Polyline2 line) : line_(std::move(line)) {
     const double h = std::atan2(d.y(), d.x());
     if (!(std::bit_cast<std::uint64_t>(h) == std::bit_cast<std::uint64_t>(h0))) constant_heading_ = false;
   }
+  // The end segments are rays (never in a run); the interior ones in runs of kRun.
+  const std::size_t n = seg_d_.size();
+  if (n >= kMinIndexed) {
+    for (std::size_t b = 1; b + 1 < n; b += kRun) {
+      Run r;
+      r.begin = b;
+      r.end = std::min(b + kRun, n - 1);
+      r.lo = r.hi = line_[b];
+      for (std::size_t i = b + 1; i <= r.end; ++i) {
+        r.lo = r.lo.cwiseMin(line_[i]);
+        r.hi = r.hi.cwiseMax(line_[i]);
+      }
+      runs_.push_back(r);
+    }
+  }
 }
 
 std::size_t FrenetFrame::segment_at(double s_m) const {
@@ -49,30 +79,58 @@ std::size_t FrenetFrame::segment_at(double s_m) const {
   return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(line_.size()) - 2));
 }
 
-FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
-  const std::size_t n = line_.size() - 1;
-  double best = std::numeric_limits<double>::infinity();
+double FrenetFrame::segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const {
+  const std::size_t n = seg_d_.size();
+  const Eigen::Vector2d& d = seg_d_[i];
+  t = (q - line_[i]).dot(d) / seg_d2_[i];
+  // The end segments extend beyond the polyline's ends.
+  const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
+  const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;
+  t = std::clamp(t, lo, hi);
+  const Eigen::Vector2d r = line_[i] + t * d - q;
+  return r.squaredNorm();
+}
+
+void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi,
+                       double& bt) const {
   // A squared distance above best^2 (1 + 1e-10) has a (correctly rounded) root above best: skipping its
   // square root cannot change the result.
-  double skip2 = std::numeric_limits<double>::infinity();
-  std::size_t bi = 0;
-  double bt = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d& d = seg_d_[i];
-    double t = (q - line_[i]).dot(d) / seg_d2_[i];
-    // The end segments extend beyond the polyline's ends.
-    const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
-    const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;
-    t = std::clamp(t, lo, hi);
-    const Eigen::Vector2d r = line_[i] + t * d - q;
-    const double d2 = r.squaredNorm();
+  double skip2 = best * best * (1.0 + 1e-10);
+  for (std::size_t i = i0; i < i1; ++i) {
+    double t = 0.0;
+    const double d2 = segment_distance2(i, q, t);
     if (d2 > skip2) continue;
     const double dist = std::sqrt(d2);
-    if (dist < best) {
+    if (dist < best || (dist == best && i < bi)) {
       best = dist;
       skip2 = best * best * (1.0 + 1e-10);
       bi = i;
       bt = t;
+    }
+  }
+}
+
+FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
+  const std::size_t n = seg_d_.size();
+  double best = std::numeric_limits<double>::infinity(), bt = 0.0;
+  std::size_t bi = 0;
+  if (runs_.empty()) {
+    scan(0, n, q, best, bi, bt);
+  } else {
+    // The end rays and the run with the nearest box first (a good bound), then every other run whose box is
+    // not beyond the bound. Scanned segments keep the (distance, index) minimum, so the order does not matter.
+    scan(0, 1, q, best, bi, bt);
+    scan(n - 1, n, q, best, bi, bt);
+    std::size_t first = 0;
+    double first_lb = std::numeric_limits<double>::infinity();
+    for (std::size_t r = 0; r < runs_.size(); ++r) {
+      const double lb = box_distance(runs_[r].lo, runs_[r].hi, q);
+      if (lb < first_lb) first_lb = lb, first = r;
+    }
+    if (!(first_lb > best + kRunSlack_m)) scan(runs_[first].begin, runs_[first].end, q, best, bi, bt);
+    for (std::size_t r = 0; r < runs_.size(); ++r) {
+      if (r == first || box_distance(runs_[r].lo, runs_[r].hi, q) > best + kRunSlack_m) continue;
+      scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
     }
   }
   const Eigen::Vector2d d = line_[bi + 1] - line_[bi];
@@ -82,6 +140,24 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
   fp.s_m = s_[bi] + bt * len;
   fp.d_m = (c >= 0.0 ? 1.0 : -1.0) * best;
   return fp;
+}
+
+bool FrenetFrame::farther_than(const Eigen::Vector2d& q, double r_m) const {
+  // |d_m| is the nearest segment's distance: it exceeds r iff every segment's does. A run whose box is beyond
+  // r by more than rounding holds none at or below r.
+  const std::size_t n = seg_d_.size();
+  auto within = [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      double t = 0.0;
+      if (std::sqrt(segment_distance2(i, q, t)) <= r_m) return true;
+    }
+    return false;
+  };
+  if (runs_.empty()) return !within(0, n);
+  if (within(0, 1) || within(n - 1, n)) return false;
+  for (const Run& r : runs_)
+    if (!(box_distance(r.lo, r.hi, q) > r_m + kRunSlack_m) && within(r.begin, r.end)) return false;
+  return true;
 }
 
 Eigen::Vector2d FrenetFrame::point_at(double s_m, double d_m) const {

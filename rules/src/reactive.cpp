@@ -91,9 +91,10 @@ Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, do
   if (hi.x() < f.box_min.x() || lo.x() > f.box_max.x() || hi.y() < f.box_min.y() || lo.y() > f.box_max.y()) return l;
   // Exact cheap rejection: |d| of the nearest projection is the distance to the (extended) path, which is
   // 1-Lipschitz, and a box that touches the strip |d| <= half width has its centre within half width + half
-  // diagonal of the path (a straddling box contains a path point). One projection instead of four.
+  // diagonal of the path (a straddling box contains a path point). One distance test instead of four
+  // projections.
   const double half_diag = std::hypot(ego.half_length_m, ego.half_width_m);
-  if (std::abs(f.path.project(ego.center).d_m) > f.half_width_m + half_diag + 1e-9) return l;
+  if (f.path.farther_than(ego.center, f.half_width_m + half_diag + 1e-9)) return l;
   double s_min = detail::kInf, s_max = -detail::kInf, d_min = detail::kInf, d_max = -detail::kInf;
   for (const auto& p : corners) {
     const auto fp = f.path.project(p);

@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numbers>
+#include <string>
 
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
@@ -64,6 +68,80 @@ TEST(FrenetProperty, RoundTrip) {
     EXPECT_NEAR(p.d_m, d, 1e-9) << "s " << test::repr(s) << " d " << test::repr(d);
   }
   EXPECT_GT(checked, 300);
+}
+
+/// The plain scan over every segment (FrenetFrame::project before its run boxes): the first segment with the
+/// smallest distance, the end segments extended.
+FrenetPoint brute_project(const Polyline2& line, const Eigen::Vector2d& q) {
+  const std::size_t n = line.size() - 1;
+  double best = std::numeric_limits<double>::infinity(), bt = 0.0;
+  std::size_t bi = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d d = line[i + 1] - line[i];
+    double t = (q - line[i]).dot(d) / d.squaredNorm();
+    t = std::clamp(t, i == 0 ? -std::numeric_limits<double>::infinity() : 0.0,
+                   i + 1 == n ? std::numeric_limits<double>::infinity() : 1.0);
+    const double dist = std::sqrt((line[i] + t * d - q).squaredNorm());
+    if (dist < best) best = dist, bi = i, bt = t;
+  }
+  std::vector<double> s(1, 0.0);  // cumulative arc length, as the frame keeps it
+  for (std::size_t i = 0; i < n; ++i) s.push_back(s.back() + (line[i + 1] - line[i]).norm());
+  const Eigen::Vector2d d = line[bi + 1] - line[bi];
+  const double len = s[bi + 1] - s[bi];
+  const Eigen::Vector2d u = d / len, w = q - line[bi];
+  FrenetPoint fp;
+  fp.s_m = s[bi] + bt * len;
+  fp.d_m = (u.x() * w.y() - u.y() * w.x() >= 0.0 ? 1.0 : -1.0) * best;
+  return fp;
+}
+
+/// Random polylines: a wandering walk (turns up to +-2 rad, so the line comes back near itself), on a grid
+/// half of the time so that distances tie exactly.
+Polyline2 random_line(test::Rng& rng, int n, bool grid) {
+  Polyline2 line{{rng.uniform(-50, 50), rng.uniform(-50, 50)}};
+  double h = rng.uniform(-3.14, 3.14);
+  while (static_cast<int>(line.size()) < n) {
+    h += rng.uniform(-2.0, 2.0);
+    const double len = rng.uniform(0.2, 6.0);
+    Eigen::Vector2d p = line.back() + len * Eigen::Vector2d(std::cos(h), std::sin(h));
+    if (grid) p = p.array().round();
+    if ((p - line.back()).norm() > 1e-3) line.push_back(p);
+  }
+  return line;
+}
+
+// Property: the run-box search returns the plain scan's projection bit for bit (s, d), ties included (grid
+// lines and grid queries make equal distances to several segments), and farther_than(q, r) is exactly
+// |project(q).d_m| > r, also for r at, just below and just above that distance.
+TEST(FrenetProperty, IndexedProjectionEqualsThePlainScan) {
+  test::Rng rng(0x5eed0602);
+  int ties = 0;
+  for (int c = 0; c < 300; ++c) {
+    const bool grid = c % 2 == 0;
+    const int n = 2 + static_cast<int>(rng.uniform(0, 200));
+    const Polyline2 line = random_line(rng, n, grid);
+    const FrenetFrame f(line);
+    for (int k = 0; k < 60; ++k) {
+      Eigen::Vector2d q(rng.uniform(-120, 120), rng.uniform(-120, 120));
+      if (k % 3 == 0) q = line[static_cast<std::size_t>(rng.uniform(0, static_cast<double>(line.size())))] +
+                          Eigen::Vector2d(rng.uniform(-4, 4), rng.uniform(-4, 4));
+      if (grid && k % 2 == 0) q = (2.0 * q).array().round() / 2.0;
+      const FrenetPoint want = brute_project(line, q), got = f.project(q);
+      const std::string where = "line " + std::to_string(c) + " (" + std::to_string(line.size()) +
+                                " vertices) q " + test::repr(q);
+      ASSERT_EQ(got.s_m, want.s_m) << where;
+      ASSERT_EQ(got.d_m, want.d_m) << where;
+      const double a = std::abs(want.d_m);
+      for (const double r : {a, std::nextafter(a, 0.0), std::nextafter(a, 1e300), 0.5 * a, a + 1.0, rng.uniform(0, 10)})
+        ASSERT_EQ(f.farther_than(q, r), a > r) << where << " r " << test::repr(r);
+      // A tie: some other segment at exactly the same distance.
+      int at_best = 0;
+      for (std::size_t i = 0; i + 1 < line.size(); ++i)
+        at_best += point_segment_distance(q, line[i], line[i + 1]) == a ? 1 : 0;
+      ties += at_best > 1 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(ties, 50);  // the tie-breaking (first segment) is exercised
 }
 
 }  // namespace

@@ -20,8 +20,11 @@ class FrenetFrame {
   explicit FrenetFrame(Polyline2 line);
   double length_m() const { return s_.back(); }
   const Polyline2& polyline() const { return line_; }
-  /// Nearest projection (global over all segments).
+  /// Nearest projection (global over all segments; of equally near segments the first). Long polylines are
+  /// searched through bounding boxes of runs of segments, with the result of the plain scan bit for bit.
   FrenetPoint project(const Eigen::Vector2d& q) const;
+  /// |project(q).d_m| > r_m, without the projection where the run boxes decide it (the same answer).
+  bool farther_than(const Eigen::Vector2d& q, double r_m) const;
   /// Point at arc length s with lateral offset d (extrapolates linearly beyond the ends).
   Eigen::Vector2d point_at(double s_m, double d_m = 0.0) const;
   /// Heading (rad) of the polyline at arc length s.
@@ -38,12 +41,24 @@ class FrenetFrame {
 
  private:
   std::size_t segment_at(double s_m) const;
+  /// Squared distance from q to segment i (the end segments extended) and its parameter t.
+  double segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const;
+  /// Nearest segment over [i0, i1): lowers (best, bi, bt) where a segment is nearer, or as near with a lower
+  /// index, so the result does not depend on the order in which ranges are scanned.
+  void scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi, double& bt) const;
   Polyline2 line_;
   std::vector<double> s_;
   // Per segment i: line_[i + 1] - line_[i] and its squared norm (the values project() would compute).
   std::vector<Eigen::Vector2d> seg_d_;
   std::vector<double> seg_d2_;
   bool constant_heading_ = false;
+  // Bounding boxes of runs of interior segments (none for short lines): a run whose box is farther from q than
+  // the nearest segment so far cannot hold the nearest one.
+  struct Run {
+    Eigen::Vector2d lo, hi;
+    std::size_t begin = 0, end = 0;  // segments [begin, end)
+  };
+  std::vector<Run> runs_;
 };
 
 /// `line` without consecutive vertices closer than 1e-6 m (FrenetFrame's precondition).
