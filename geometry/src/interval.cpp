@@ -18,10 +18,32 @@ IntervalPair::IntervalPair(const OrientedBox& e0_, const OrientedBox& e1_, const
   lipschitz_ = rel_motion_ + std::max(half_diagonal(e0), half_diagonal(e1)) * std::abs(turn_e) +
                std::max(half_diagonal(a0), half_diagonal(a1)) * std::abs(turn_a);
   turn_agent_ = std::abs(turn_a);
+  turn_ego_ = std::abs(turn_e);
   turn_relative_ = std::abs(turn_e - turn_a);
   rigid_ego_ = e0.half_length_m == e1.half_length_m && e0.half_width_m == e1.half_width_m;
+  rigid_agent_ = a0.half_length_m == a1.half_length_m && a0.half_width_m == a1.half_width_m;
   ego_radius_ = half_diagonal(e0);
+  agent_radius_ = half_diagonal(a0);
 }
+
+namespace {
+/// Distance from the rectangle [-hl, hl] x [-hw, hw] to the convex hull of 8 points (0 when they meet).
+double rect_hull_distance(const std::array<Eigen::Vector2d, 8>& pts, double hl, double hw) {
+  std::array<Eigen::Vector2d, 8> hull;
+  const int n = convex_hull8(pts, hull);
+  double d = n == 1 ? local_point_rect_distance(hull[0].x(), hull[0].y(), hl, hw)
+                    : std::numeric_limits<double>::infinity();
+  for (int i = 0; n > 1 && i < n && d > 0.0; ++i)
+    d = std::min(d, local_segment_rect_distance(hull[i], hull[(i + 1) % n], hl, hw));
+  if (d > 0.0 && n >= 3) {  // no edge meets the rectangle: it is inside the hull iff its centre is
+    bool inside = true;
+    for (int i = 0; i < n && inside; ++i)
+      inside = cross2(hull[(i + 1) % n] - hull[i], -hull[i]) >= 0.0;
+    if (inside) d = 0.0;
+  }
+  return d;
+}
+}  // namespace
 
 double IntervalPair::at(double f, RelativeState* rel) const {
   const BoxFrame fe(interpolate_box(e0, e1, f)), fa(interpolate_box(a0, a1, f));
@@ -33,6 +55,13 @@ double IntervalPair::at(double f, RelativeState* rel) const {
     }
     rel->agent_hl = fa.hl;
     rel->agent_hw = fa.hw;
+    const auto ca = fa.corners();
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d w = ca[i] - fe.center;
+      rel->agent_corners[i] = Eigen::Vector2d(fe.ax.dot(w), fe.ay.dot(w));
+    }
+    rel->ego_hl = fe.hl;
+    rel->ego_hw = fe.hw;
     rel->center_distance = (fe.center - fa.center).norm();
   }
   return distance(fe, fa);
@@ -46,31 +75,36 @@ double IntervalPair::disk_bound() const {
 
 double IntervalPair::hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
   if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
-  std::array<Eigen::Vector2d, 8> pts, hull;
+  std::array<Eigen::Vector2d, 8> pts;
   for (int i = 0; i < 4; ++i) {
     pts[i] = r0.ego_corners[i];
     pts[4 + i] = r1.ego_corners[i];
   }
-  const int n = convex_hull8(pts, hull);
   // The agent rectangle at every f of the sub-interval lies in the one with the larger extents of its ends
   // (extents move linearly), so the distance to that one is a lower bound.
-  const double hl = std::max(r0.agent_hl, r1.agent_hl), hw = std::max(r0.agent_hw, r1.agent_hw);
-  double d = n == 1 ? local_point_rect_distance(hull[0].x(), hull[0].y(), hl, hw)
-                    : std::numeric_limits<double>::infinity();
-  for (int i = 0; n > 1 && i < n && d > 0.0; ++i)
-    d = std::min(d, local_segment_rect_distance(hull[i], hull[(i + 1) % n], hl, hw));
-  if (d > 0.0 && n >= 3) {  // no edge meets the rectangle: it is inside the hull iff its centre is
-    bool inside = true;
-    for (int i = 0; i < n && inside; ++i)
-      inside = cross2(hull[(i + 1) % n] - hull[i], -hull[i]) >= 0.0;
-    if (inside) d = 0.0;
-  }
+  const double d = rect_hull_distance(pts, std::max(r0.agent_hl, r1.agent_hl), std::max(r0.agent_hw, r1.agent_hw));
   // Second derivative (per unit f) of a relative ego point p(f) + R(phi(f)) v: the agent frame turns at
   // turn_agent_ around the relative centre u(f) (|u| is convex along the interval: at most its larger end),
   // which moves at rel_motion_; the ego turns in that frame at turn_relative_ with |v| <= its half diagonal.
   const double u = std::max(r0.center_distance, r1.center_distance);
   const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
                            turn_relative_ * turn_relative_ * ego_radius_;
+  return d - 0.125 * h * h * curvature;
+}
+
+double IntervalPair::dual_hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
+  std::array<Eigen::Vector2d, 8> pts;
+  for (int i = 0; i < 4; ++i) {
+    pts[i] = r0.agent_corners[i];
+    pts[4 + i] = r1.agent_corners[i];
+  }
+  const double d = rect_hull_distance(pts, std::max(r0.ego_hl, r1.ego_hl), std::max(r0.ego_hw, r1.ego_hw));
+  // As in hull_bound with the roles swapped: the ego frame turns at turn_ego_ around the relative centre, the
+  // agent turns in it at turn_relative_ with its corners at its half diagonal.
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_ego_ * rel_motion_ + turn_ego_ * turn_ego_ * u +
+                           turn_relative_ * turn_relative_ * agent_radius_;
   return d - 0.125 * h * h * curvature;
 }
 
@@ -132,7 +166,7 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     const double w = nd.f1 - nd.f0;
     const double limit = (query ? std::min(best, stop_below) : best) - accuracy_m;
     if (0.5 * (nd.d0 + nd.d1 - p.lipschitz() * w) >= limit || w < kMinWidth) continue;
-    if (p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    if (p.hull_bound(w, nd.r0, nd.r1) >= limit || p.dual_hull_bound(w, nd.r0, nd.r1) >= limit) continue;
     const double fm = 0.5 * (nd.f0 + nd.f1);
     RelativeState rm;
     const double dm = p.at(fm, &rm);

@@ -13,9 +13,12 @@ namespace cf::geometry::detail {
 
 /// The ego footprint at f in the agent's frame at f (the agent is then the axis-aligned rectangle
 /// [-agent_hl, agent_hl] x [-agent_hw, agent_hw]).
+/// And the agent footprint in the ego's frame at f (the ego is then [-ego_hl, ego_hl] x [-ego_hw, ego_hw]).
 struct RelativeState {
   std::array<Eigen::Vector2d, 4> ego_corners;
   double agent_hl = 0.0, agent_hw = 0.0;
+  std::array<Eigen::Vector2d, 4> agent_corners;
+  double ego_hl = 0.0, ego_hw = 0.0;
   double center_distance = 0.0;  // |c_ego(f) - c_agent(f)|
 };
 
@@ -38,6 +41,12 @@ class IntervalPair {
   /// hull's diagonal chords cut inside the edge's sweep).
   /// -infinity when the ego's extents change over the interval.
   double hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
+  /// The same bound with the roles swapped: in the ego's frame, the distance from the ego rectangle (largest
+  /// extents of both ends) to the hull of both relative agent footprints, minus h^2/8 times a bound of an agent
+  /// point's second derivative there (2|de||du| + de^2 |u| + dr^2 r_agent). Second order where an agent corner
+  /// faces a turning ego edge, the case hull_bound() leaves first order. -infinity when the agent's extents
+  /// change over the interval.
+  double dual_hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
 
   /// Neither box turns and neither changes size: d is convex and its minimum has a closed form.
   bool is_translation() const;
@@ -52,15 +61,17 @@ class IntervalPair {
  private:
   double lipschitz_ = 0.0;
   double turn_agent_ = 0.0;     // |wrapped agent yaw change| over the interval
+  double turn_ego_ = 0.0;       // |wrapped ego yaw change|
   double turn_relative_ = 0.0;  // |ego yaw change - agent yaw change|
   double rel_motion_ = 0.0;     // |(ego centre change) - (agent centre change)|
   double ego_radius_ = 0.0;     // half diagonal of the ego (when its extents are constant)
-  bool rigid_ego_ = false;
+  double agent_radius_ = 0.0;   // half diagonal of the agent (when its extents are constant)
+  bool rigid_ego_ = false, rigid_agent_ = false;
 };
 
 /// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
 /// `best_f`) wherever an attained distance is below it: a sub-interval is dropped when a lower bound of d on
-/// it (the Lipschitz bound, then the hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
+/// it (the Lipschitz bound, then the hull bound, then the dual hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
 /// for an "any value below stop_below" query, which returns as soon as one is found). Returns best <
 /// stop_below. Stops at once when best is 0 (no distance is lower).
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,

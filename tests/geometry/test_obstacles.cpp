@@ -176,9 +176,9 @@ BoxTrack turning_track(test::Rng& rng, int n) {
   return tr;
 }
 
-// Property: the hull bound of a sub-interval (interval.hpp) never exceeds the distance at any f in it
-// (sampled every 1/2000 of the sub-interval, both boxes turning, the agent changing size), and with neither
-// box turning it is the exact minimum (the closed-form translation minimum).
+// Property: the hull bound and the dual hull bound of a sub-interval (interval.hpp) never exceed the distance
+// at any f in it (sampled every 1/2000 of the sub-interval, both boxes turning, the agent or the ego changing
+// size), and with neither box turning each is the exact minimum (the closed-form translation minimum).
 TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
   test::Rng rng(0x5eed0207);
   int tight = 0;
@@ -194,25 +194,59 @@ TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
     a1.center += Eigen::Vector2d(rng.uniform(-3, 3), rng.uniform(-3, 3));
     a1.yaw_rad = turn ? wrap_angle(ya + rng.uniform(-0.6, 0.6)) : ya;
     if (turn && c % 3 == 0) a1.half_length_m += rng.uniform(-0.2, 0.2);
+    if (turn && c % 5 == 0) e1.half_width_m += rng.uniform(-0.2, 0.2);
     const detail::IntervalPair p(e0, e1, a0, a1);
     const double f0 = turn ? rng.uniform(0, 0.9) : 0.0;
     const double h = turn ? rng.uniform(0.001, 1.0 - f0) : 1.0;
     detail::RelativeState r0, r1;
     p.at(f0, &r0);
     p.at(f0 + h, &r1);
-    const double bound = p.hull_bound(h, r0, r1);
+    const double bound = p.hull_bound(h, r0, r1), dual = p.dual_hull_bound(h, r0, r1);
     double sampled = std::numeric_limits<double>::infinity();
     for (int j = 0; j <= 2000; ++j) sampled = std::min(sampled, p.at(f0 + h * j / 2000.0));
     SCOPED_TRACE("case " + std::to_string(c) + ": " + repr(e0) + " " + repr(e1) + " " + repr(a0) + " " + repr(a1) +
                  " f0 " + repr(f0) + " h " + repr(h));
     EXPECT_LE(bound, sampled + 1e-9);
+    EXPECT_LE(dual, sampled + 1e-9);
     if (!turn) {
       ASSERT_TRUE(p.is_translation());
       EXPECT_NEAR(bound, p.translation_min(), 1e-9);
+      EXPECT_NEAR(dual, p.translation_min(), 1e-9);
       ++tight;
     }
   }
   EXPECT_GT(tight, 500);
+}
+
+// The case the dual bound is for: an agent corner facing the edge of a turning ego. The ego (4 m x 2 m) turns
+// from -0.2 to 0.2 rad about its centre; the agent's lowest corner is 0.3 m above the middle of its left edge.
+// The hull of the two end footprints then reaches 0.08 m beyond that corner (its chord between the edge ends
+// cuts across), so hull_bound is below the minimum by about the chord gap, first order in the sub-interval
+// width h; the dual bound (the corner's path in the ego frame is an arc) falls short only by O(h^2).
+TEST(ObstaclesProperty, DualHullBoundIsSecondOrderForAnAgentCornerFacingATurningEgoEdge) {
+  const OrientedBox e0{{0, 0}, -0.2, 2.0, 1.0}, e1{{0, 0}, 0.2, 2.0, 1.0};
+  const OrientedBox a{{0.0, 1.3 + std::sqrt(2.0)}, 0.7853981633974483, 1.0, 1.0};
+  const detail::IntervalPair p(e0, e1, a, a);
+  double prev_dual_gap = 0.0, prev_hull_gap = 0.0;
+  for (const double h : {0.2, 0.1, 0.05, 0.025}) {
+    const double f0 = 0.5 - 0.5 * h;
+    detail::RelativeState r0, r1;
+    p.at(f0, &r0);
+    p.at(f0 + h, &r1);
+    double sampled = std::numeric_limits<double>::infinity();  // the minimum over the sub-interval
+    for (int j = 0; j <= 4000; ++j) sampled = std::min(sampled, p.at(f0 + h * j / 4000.0));
+    const double dual_gap = sampled - p.dual_hull_bound(h, r0, r1), hull_gap = sampled - p.hull_bound(h, r0, r1);
+    SCOPED_TRACE("h " + repr(h) + " dual gap " + repr(dual_gap) + " hull gap " + repr(hull_gap));
+    EXPECT_GE(dual_gap, 0.0);
+    EXPECT_GE(hull_gap, 0.0);
+    EXPECT_LT(dual_gap, 0.2 * hull_gap);
+    if (prev_dual_gap > 0.0) {
+      EXPECT_LT(dual_gap, 0.3 * prev_dual_gap);  // about 1/4 per halving of h
+      EXPECT_GT(hull_gap, 0.4 * prev_hull_gap);  // about 1/2 per halving
+    }
+    prev_dual_gap = dual_gap;
+    prev_hull_gap = hull_gap;
+  }
 }
 
 // Property: the clearance is the minimum in continuous time (both boxes moving by interpolate_box between the
