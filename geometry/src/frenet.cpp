@@ -21,10 +21,11 @@ constexpr std::size_t kMinIndexed = 24;
 /// rounding of a point-segment distance, so the pruned search returns the plain scan's segment.
 constexpr double kRunSlack_m = 1e-6;
 
-double box_distance(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const Eigen::Vector2d& q) {
+/// Squared distance from q to the box [lo, hi] (compared with a squared bound: no square root).
+double box_distance2(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, const Eigen::Vector2d& q) {
   const double dx = std::max({0.0, lo.x() - q.x(), q.x() - hi.x()});
   const double dy = std::max({0.0, lo.y() - q.y(), q.y() - hi.y()});
-  return std::sqrt(dx * dx + dy * dy);
+  return dx * dx + dy * dy;
 }
 }  // namespace
 
@@ -111,28 +112,41 @@ void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q,
 }
 
 FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
+  std::size_t segment = kNoSegment;
+  return project(q, segment);
+}
+
+FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q, std::size_t& segment) const {
   const std::size_t n = seg_d_.size();
   double best = std::numeric_limits<double>::infinity(), bt = 0.0;
   std::size_t bi = 0;
   if (runs_.empty()) {
     scan(0, n, q, best, bi, bt);
   } else {
-    // The end rays and the run with the nearest box first (a good bound), then every other run whose box is
-    // not beyond the bound. Scanned segments keep the (distance, index) minimum, so the order does not matter.
+    // The end rays and one run first for a good bound (the run holding the hinted segment, else the run with
+    // the nearest box), then every other run whose box is not beyond the bound. Scanned segments keep the
+    // (distance, index) minimum, so the order does not matter.
     scan(0, 1, q, best, bi, bt);
     scan(n - 1, n, q, best, bi, bt);
     std::size_t first = 0;
-    double first_lb = std::numeric_limits<double>::infinity();
-    for (std::size_t r = 0; r < runs_.size(); ++r) {
-      const double lb = box_distance(runs_[r].lo, runs_[r].hi, q);
-      if (lb < first_lb) first_lb = lb, first = r;
+    if (segment >= 1 && segment + 1 < n) {
+      first = std::min((segment - 1) / kRun, runs_.size() - 1);
+    } else {
+      double first_d2 = std::numeric_limits<double>::infinity();
+      for (std::size_t r = 0; r < runs_.size(); ++r) {
+        const double d2 = box_distance2(runs_[r].lo, runs_[r].hi, q);
+        if (d2 < first_d2) first_d2 = d2, first = r;
+      }
     }
-    if (!(first_lb > best + kRunSlack_m)) scan(runs_[first].begin, runs_[first].end, q, best, bi, bt);
-    for (std::size_t r = 0; r < runs_.size(); ++r) {
-      if (r == first || box_distance(runs_[r].lo, runs_[r].hi, q) > best + kRunSlack_m) continue;
-      scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
-    }
+    const auto beyond = [&](const Run& r) {
+      const double lim = best + kRunSlack_m;
+      return box_distance2(r.lo, r.hi, q) > lim * lim;
+    };
+    if (!beyond(runs_[first])) scan(runs_[first].begin, runs_[first].end, q, best, bi, bt);
+    for (std::size_t r = 0; r < runs_.size(); ++r)
+      if (r != first && !beyond(runs_[r])) scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
   }
+  segment = bi;
   const Eigen::Vector2d d = line_[bi + 1] - line_[bi];
   const double len = s_[bi + 1] - s_[bi];
   const double c = detail::cross2(d / len, q - line_[bi]);
@@ -155,8 +169,9 @@ bool FrenetFrame::farther_than(const Eigen::Vector2d& q, double r_m) const {
   };
   if (runs_.empty()) return !within(0, n);
   if (within(0, 1) || within(n - 1, n)) return false;
+  const double lim = r_m + kRunSlack_m;
   for (const Run& r : runs_)
-    if (!(box_distance(r.lo, r.hi, q) > r_m + kRunSlack_m) && within(r.begin, r.end)) return false;
+    if (!(box_distance2(r.lo, r.hi, q) > lim * lim) && within(r.begin, r.end)) return false;
   return true;
 }
 

@@ -146,6 +146,12 @@ double IntervalPair::translation_argmin() const {
   return d0 <= dm && d0 <= d1 ? 0.0 : d1 < dm ? 1.0 : (y1 <= y2 ? x1 : x2);
 }
 
+namespace {
+/// Margin of the dual bound's exact pruning: far above the rounding of the distances it is compared with (their
+/// coordinates are differences of map coordinates: 1e-10 m at 1e6 m), far below the search accuracy.
+constexpr double kExactPrune_m = 1e-8;
+}  // namespace
+
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
                      double& best_f) {
   if (best <= 0.0) return best < stop_below;  // distances are >= 0: nothing is lower
@@ -164,9 +170,14 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
   while (top > 0) {
     const Node nd = stack[--top];
     const double w = nd.f1 - nd.f0;
-    const double limit = (query ? std::min(best, stop_below) : best) - accuracy_m;
+    const double target = query ? std::min(best, stop_below) : best;
+    const double limit = target - accuracy_m;
     if (0.5 * (nd.d0 + nd.d1 - p.lipschitz() * w) >= limit || w < kMinWidth) continue;
-    if (p.hull_bound(w, nd.r0, nd.r1) >= limit || p.dual_hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    if (p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    // The dual bound drops only a node that cannot hold a value below the target (not merely one within the
+    // accuracy of it): searching such a node never lowers best (nor the target), so the search visits the
+    // same values in the same order as without this bound and returns the same best and best_f, bit for bit.
+    if (p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m) continue;
     const double fm = 0.5 * (nd.f0 + nd.f1);
     RelativeState rm;
     const double dm = p.at(fm, &rm);

@@ -71,9 +71,11 @@ class IntervalPair {
 
 /// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
 /// `best_f`) wherever an attained distance is below it: a sub-interval is dropped when a lower bound of d on
-/// it (the Lipschitz bound, then the hull bound, then the dual hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
-/// for an "any value below stop_below" query, which returns as soon as one is found). Returns best <
-/// stop_below. Stops at once when best is 0 (no distance is lower).
+/// it (the Lipschitz bound, then the hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
+/// for an "any value below stop_below" query, which returns as soon as one is found), or when the dual hull
+/// bound shows it holds no value below that at all (which changes nothing but the work: the same best, best_f
+/// and result as without the dual bound). Returns best < stop_below. Stops at once when best is 0 (no distance
+/// is lower).
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
                      double& best_f);
 

@@ -3,6 +3,7 @@
 #include "cf/rules/reactive.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "cf/rules/scene_context.hpp"
@@ -80,7 +81,12 @@ struct Lead {
   double speed_mps = 0.0;
 };
 
-Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f) {
+/// The path segments of the ego corners' last projections (a start for the next state's, see FrenetFrame).
+using CornerSegments = std::array<std::size_t, 4>;
+constexpr CornerSegments kNoSegments{cf::geometry::FrenetFrame::kNoSegment, cf::geometry::FrenetFrame::kNoSegment,
+                                     cf::geometry::FrenetFrame::kNoSegment, cf::geometry::FrenetFrame::kNoSegment};
+
+Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f, CornerSegments& seg) {
   Lead l;
   const auto corners = ego.corners();
   Eigen::Vector2d lo = corners[0], hi = corners[0];
@@ -96,8 +102,8 @@ Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, do
   const double half_diag = std::hypot(ego.half_length_m, ego.half_width_m);
   if (f.path.farther_than(ego.center, f.half_width_m + half_diag + 1e-9)) return l;
   double s_min = detail::kInf, s_max = -detail::kInf, d_min = detail::kInf, d_max = -detail::kInf;
-  for (const auto& p : corners) {
-    const auto fp = f.path.project(p);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto fp = f.path.project(corners[i], seg[i]);
     s_min = std::min(s_min, fp.s_m);
     s_max = std::max(s_max, fp.s_m);
     d_min = std::min(d_min, fp.d_m);
@@ -132,8 +138,9 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   const double dt = static_cast<double>(ego.substep_us) * 1e-6;
   // Trigger: the first state at which the ego is in the corridor ahead of the logged follower.
   std::size_t k0 = n;
+  CornerSegments seg = kNoSegments;
   for (std::size_t k = 0; k < n && k0 == n; ++k)
-    if (ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, f.s_log[k]).ahead) k0 = k;
+    if (ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, f.s_log[k], seg).ahead) k0 = k;
   if (k0 + 1 >= n) return std::nullopt;
   // Desired speed: kDesiredSpeedFactor times the fastest the log is still going to drive (at least 1 m/s), so
   // that IDM's free-road term never holds the follower back by itself (at v = v0 IDM brakes behind any leader);
@@ -151,7 +158,7 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   if (k0 == 0 && v[0] > 0.1) {
     // Headway that puts the logged state in IDM balance at t0 (s* = gap sqrt(free term), acceleration 0), when
     // that is shorter than T.
-    const Lead l0 = ego_lead(f, ego.states[0].box, ego.states[0].speed_mps, s[0]);
+    const Lead l0 = ego_lead(f, ego.states[0].box, ego.states[0].speed_mps, s[0], seg);
     const double free0 = 1.0 - std::pow(v[0] / desired(0), rc.idm_exponent);
     const double closing = v[0] * (v[0] - l0.speed_mps) / (2.0 * std::sqrt(rc.idm_accel_mps2 * rc.idm_decel_mps2));
     const double t_bal = (std::max(l0.gap_m, rc.idm_min_gap_m) * std::sqrt(std::max(0.0, free0)) - rc.idm_min_gap_m - closing) / v[0];
@@ -162,7 +169,7 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   out.react_from_us = ego.states[k0].t_us;
   bool deviates = false;
   for (std::size_t k = k0; k + 1 < n; ++k) {
-    const Lead l = ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k]);
+    const Lead l = ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg);
     const double v0 = desired(k);
     const double a = l.ahead ? idm_accel(v[k], v0, l.gap_m, l.speed_mps, idm) : idm_accel(v[k], v0, detail::kInf, 0.0, idm);
     double vn = std::max(0.0, v[k] + a * dt);

@@ -111,7 +111,8 @@ Polyline2 random_line(test::Rng& rng, int n, bool grid) {
 }
 
 // Property: the run-box search returns the plain scan's projection bit for bit (s, d), ties included (grid
-// lines and grid queries make equal distances to several segments), and farther_than(q, r) is exactly
+// lines and grid queries make equal distances to several segments), from any start segment, and
+// farther_than(q, r) is exactly
 // |project(q).d_m| > r, also for r at, just below and just above that distance.
 TEST(FrenetProperty, IndexedProjectionEqualsThePlainScan) {
   test::Rng rng(0x5eed0602);
@@ -131,6 +132,18 @@ TEST(FrenetProperty, IndexedProjectionEqualsThePlainScan) {
                                 " vertices) q " + test::repr(q);
       ASSERT_EQ(got.s_m, want.s_m) << where;
       ASSERT_EQ(got.d_m, want.d_m) << where;
+      // From any start segment (none, the right one, a random one, out of range) the same projection.
+      for (std::size_t start : {FrenetFrame::kNoSegment, std::size_t{0}, line.size() - 2,
+                                static_cast<std::size_t>(rng.uniform(0, static_cast<double>(line.size() - 1))),
+                                line.size() + 5}) {
+        const std::size_t from = start;
+        const FrenetPoint hinted = f.project(q, start);
+        ASSERT_EQ(hinted.s_m, want.s_m) << where << " from segment " << from;
+        ASSERT_EQ(hinted.d_m, want.d_m) << where << " from segment " << from;
+        ASSERT_LT(start, line.size() - 1);
+        const FrenetPoint again = f.project(q, start);  // from its own segment
+        ASSERT_EQ(again.s_m, want.s_m) << where;
+      }
       const double a = std::abs(want.d_m);
       for (const double r : {a, std::nextafter(a, 0.0), std::nextafter(a, 1e300), 0.5 * a, a + 1.0, rng.uniform(0, 10)})
         ASSERT_EQ(f.farther_than(q, r), a > r) << where << " r " << test::repr(r);

@@ -23,6 +23,11 @@ class FrenetFrame {
   /// Nearest projection (global over all segments; of equally near segments the first). Long polylines are
   /// searched through bounding boxes of runs of segments, with the result of the plain scan bit for bit.
   FrenetPoint project(const Eigen::Vector2d& q) const;
+  /// The same projection, starting from a segment near q: `segment` in, a hint (kNoSegment or any index:
+  /// only the speed depends on it); out, the segment holding the projection. For a sequence of nearby points
+  /// (a moving box's corners), pass each one's segment on to the next.
+  FrenetPoint project(const Eigen::Vector2d& q, std::size_t& segment) const;
+  static constexpr std::size_t kNoSegment = static_cast<std::size_t>(-1);
   /// |project(q).d_m| > r_m, without the projection where the run boxes decide it (the same answer).
   bool farther_than(const Eigen::Vector2d& q, double r_m) const;
   /// Point at arc length s with lateral offset d (extrapolates linearly beyond the ends).
