@@ -108,6 +108,60 @@ double IntervalPair::dual_hull_bound(double h, const RelativeState& r0, const Re
   return d - 0.125 * h * h * curvature;
 }
 
+namespace {
+/// A lower bound of the distance from the rectangle [-hl, hl] x [-hw, hw] to the hull of the 8 points p0, p1 (two
+/// footprints' corners, each in order around its box): the largest gap between them along a direction,
+/// over the rectangle's axes and the edge normals of both footprints (separating directions' gaps).
+double axis_gap(const std::array<Eigen::Vector2d, 4>& p0, const std::array<Eigen::Vector2d, 4>& p1, double hl,
+                double hw) {
+  double x0 = p0[0].x(), x1 = x0, y0 = p0[0].y(), y1 = y0;
+  for (int i = 0; i < 4; ++i) {
+    x0 = std::min({x0, p0[i].x(), p1[i].x()});
+    x1 = std::max({x1, p0[i].x(), p1[i].x()});
+    y0 = std::min({y0, p0[i].y(), p1[i].y()});
+    y1 = std::max({y1, p0[i].y(), p1[i].y()});
+  }
+  double gap = std::max({x0 - hl, -hl - x1, y0 - hw, -hw - y1});
+  // Along each footprint's two edge directions u (unit up to rounding, which the callers' slack covers).
+  for (const auto* q : {&p0, &p1}) {
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector2d d = (*q)[e + 1] - (*q)[e];
+      const double len = d.norm();
+      if (!(len > 0.0)) continue;
+      const Eigen::Vector2d u(-d.y() / len, d.x() / len);
+      double lo = u.dot(p0[0]), hi = lo;
+      for (int i = 0; i < 4; ++i) {
+        const double a = u.dot(p0[i]), b = u.dot(p1[i]);
+        lo = std::min({lo, a, b});
+        hi = std::max({hi, a, b});
+      }
+      const double r = hl * std::abs(u.x()) + hw * std::abs(u.y());
+      gap = std::max({gap, lo - r, -r - hi});
+    }
+  }
+  return gap;
+}
+}  // namespace
+
+double IntervalPair::axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
+                           turn_relative_ * turn_relative_ * ego_radius_;
+  return axis_gap(r0.ego_corners, r1.ego_corners, std::max(r0.agent_hl, r1.agent_hl),
+                  std::max(r0.agent_hw, r1.agent_hw)) -
+         0.125 * h * h * curvature;
+}
+
+double IntervalPair::dual_axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_ego_ * rel_motion_ + turn_ego_ * turn_ego_ * u +
+                           turn_relative_ * turn_relative_ * agent_radius_;
+  return axis_gap(r0.agent_corners, r1.agent_corners, std::max(r0.ego_hl, r1.ego_hl), std::max(r0.ego_hw, r1.ego_hw)) -
+         0.125 * h * h * curvature;
+}
+
 bool IntervalPair::is_translation() const {
   return e0.yaw_rad == e1.yaw_rad && a0.yaw_rad == a1.yaw_rad && e0.half_length_m == e1.half_length_m &&
          e0.half_width_m == e1.half_width_m && a0.half_length_m == a1.half_length_m &&
@@ -160,6 +214,9 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     RelativeState r0, r1;
   };
   const bool query = stop_below > -std::numeric_limits<double>::infinity();
+  // The root's Lipschitz test needs no relative states (the loop below would drop the root at once).
+  if (0.5 * (d0 + d1 - p.lipschitz()) >= (query ? std::min(best, stop_below) : best) - accuracy_m)
+    return best < stop_below;
   Node stack[64];
   int top = 0;
   stack[top] = {0.0, d0, 1.0, d1, {}, {}};
@@ -173,11 +230,15 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     const double target = query ? std::min(best, stop_below) : best;
     const double limit = target - accuracy_m;
     if (0.5 * (nd.d0 + nd.d1 - p.lipschitz() * w) >= limit || w < kMinWidth) continue;
-    if (p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
-    // The dual bound drops only a node that cannot hold a value below the target (not merely one within the
+    // The axis bound is below the hull bound: clearing the limit by more than rounding, it drops exactly the
+    // nodes the hull bound would drop, without the hull.
+    if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m || p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    // The dual bounds drop only a node that cannot hold a value below the target (not merely one within the
     // accuracy of it): searching such a node never lowers best (nor the target), so the search visits the
-    // same values in the same order as without this bound and returns the same best and best_f, bit for bit.
-    if (p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m) continue;
+    // same values in the same order as without these bounds and returns the same best and best_f, bit for bit.
+    if (p.dual_axis_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m ||
+        p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m)
+      continue;
     const double fm = 0.5 * (nd.f0 + nd.f1);
     RelativeState rm;
     const double dm = p.at(fm, &rm);

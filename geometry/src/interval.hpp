@@ -48,6 +48,12 @@ class IntervalPair {
   /// change over the interval.
   double dual_hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
 
+  /// Cheaper, weaker forms of hull_bound() and dual_hull_bound() (never above them): instead of the hull's
+  /// distance, its largest gap along the rectangle's axes and both end footprints' edge normals, with the same
+  /// second-derivative term.
+  double axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
+  double dual_axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
+
   /// Neither box turns and neither changes size: d is convex and its minimum has a closed form.
   bool is_translation() const;
   /// The exact minimum in that case: distance from the agent box at 0 to the hull swept by the ego box

@@ -178,10 +178,11 @@ BoxTrack turning_track(test::Rng& rng, int n) {
 
 // Property: the hull bound and the dual hull bound of a sub-interval (interval.hpp) never exceed the distance
 // at any f in it (sampled every 1/2000 of the sub-interval, both boxes turning, the agent or the ego changing
-// size), and with neither box turning each is the exact minimum (the closed-form translation minimum).
+// size), and with neither box turning each is the exact minimum (the closed-form translation minimum); their
+// axis forms never exceed them.
 TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
   test::Rng rng(0x5eed0207);
-  int tight = 0;
+  int tight = 0, axis_tight = 0;
   for (int c = 0; c < 3000; ++c) {
     const bool turn = c % 4 != 0;
     const double ye = rng.uniform(-3.1, 3.1), ya = rng.uniform(-3.1, 3.1);
@@ -208,6 +209,10 @@ TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
                  " f0 " + repr(f0) + " h " + repr(h));
     EXPECT_LE(bound, sampled + 1e-9);
     EXPECT_LE(dual, sampled + 1e-9);
+    // The axis forms never exceed the hull forms (so they drop no node the hull bounds would keep).
+    EXPECT_LE(p.axis_bound(h, r0, r1), bound + 1e-12);
+    EXPECT_LE(p.dual_axis_bound(h, r0, r1), dual + 1e-12);
+    axis_tight += p.axis_bound(h, r0, r1) > bound - 1e-9 && bound > 0.0 ? 1 : 0;
     if (!turn) {
       ASSERT_TRUE(p.is_translation());
       EXPECT_NEAR(bound, p.translation_min(), 1e-9);
@@ -216,6 +221,7 @@ TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
     }
   }
   EXPECT_GT(tight, 500);
+  EXPECT_GT(axis_tight, 100);  // and often equal to them (the closest feature faces a rectangle side)
 }
 
 // The case the dual bound is for: an agent corner facing the edge of a turning ego. The ego (4 m x 2 m) turns
