@@ -67,7 +67,8 @@ double IntervalPair::at(double f, RelativeState* rel) const {
   return distance(fe, fa);
 }
 
-double IntervalPair::disk_bound() const {
+double IntervalPair::disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0,
+                                const OrientedBox& a1) {
   const Eigen::Vector2d u0 = e0.center - a0.center, u1 = e1.center - a1.center;
   return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) - std::max(half_diagonal(e0), half_diagonal(e1)) -
          std::max(half_diagonal(a0), half_diagonal(a1));

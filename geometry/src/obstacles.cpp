@@ -164,8 +164,10 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
     if (n < 2 || !(ego.aabb.distance(f.total_aabb[i]) < best)) continue;  // the disks cover every interval
     for (std::size_t k = 0; k + 1 < n; ++k) {
       if (ego.counted && (*ego.counted)[k] == 0 && (*ego.counted)[k + 1] == 0) continue;
+      if (detail::IntervalPair::disk_bound(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]) >=
+          best - tolerance::kContinuousMin_m)
+        continue;
       const detail::IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
-      if (p.disk_bound() >= best - tolerance::kContinuousMin_m) continue;
       if (p.is_translation()) {
         const double m = p.translation_min();
         if (m < best) {
@@ -297,8 +299,8 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
         if (mask && (*mask)[i] == 0) continue;
         const auto& boxes = f.tracks[i].boxes;
         if (k >= boxes.size()) continue;
+        if (detail::IntervalPair::disk_bound(es[k - 1].box, es[k].box, boxes[k - 1], boxes[k]) >= threshold_m) continue;
         const detail::IntervalPair p(es[k - 1].box, es[k].box, boxes[k - 1], boxes[k]);
-        if (p.disk_bound() >= threshold_m) continue;
         if (p.is_translation()) {
           if (p.translation_min() < threshold_m) return k + 1;
           continue;

@@ -88,6 +88,12 @@ constexpr CornerSegments kNoSegments{cf::geometry::FrenetFrame::kNoSegment, cf::
 
 Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f, CornerSegments& seg) {
   Lead l;
+  // The corners lie within hl + hw (>= the half diagonal) of the centre: a box that far outside the corridor's
+  // bounding box has its corner box outside it too (the test below), so skip computing the corners.
+  const double reach = ego.half_length_m + ego.half_width_m + 1e-9;
+  if (ego.center.x() + reach < f.box_min.x() || ego.center.x() - reach > f.box_max.x() ||
+      ego.center.y() + reach < f.box_min.y() || ego.center.y() - reach > f.box_max.y())
+    return l;
   const auto corners = ego.corners();
   Eigen::Vector2d lo = corners[0], hi = corners[0];
   for (const auto& p : corners) {
