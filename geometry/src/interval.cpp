@@ -18,10 +18,32 @@ IntervalPair::IntervalPair(const OrientedBox& e0_, const OrientedBox& e1_, const
   lipschitz_ = rel_motion_ + std::max(half_diagonal(e0), half_diagonal(e1)) * std::abs(turn_e) +
                std::max(half_diagonal(a0), half_diagonal(a1)) * std::abs(turn_a);
   turn_agent_ = std::abs(turn_a);
+  turn_ego_ = std::abs(turn_e);
   turn_relative_ = std::abs(turn_e - turn_a);
   rigid_ego_ = e0.half_length_m == e1.half_length_m && e0.half_width_m == e1.half_width_m;
+  rigid_agent_ = a0.half_length_m == a1.half_length_m && a0.half_width_m == a1.half_width_m;
   ego_radius_ = half_diagonal(e0);
+  agent_radius_ = half_diagonal(a0);
 }
+
+namespace {
+/// Distance from the rectangle [-hl, hl] x [-hw, hw] to the convex hull of 8 points (0 when they meet).
+double rect_hull_distance(const std::array<Eigen::Vector2d, 8>& pts, double hl, double hw) {
+  std::array<Eigen::Vector2d, 8> hull;
+  const int n = convex_hull8(pts, hull);
+  double d = n == 1 ? local_point_rect_distance(hull[0].x(), hull[0].y(), hl, hw)
+                    : std::numeric_limits<double>::infinity();
+  for (int i = 0; n > 1 && i < n && d > 0.0; ++i)
+    d = std::min(d, local_segment_rect_distance(hull[i], hull[(i + 1) % n], hl, hw));
+  if (d > 0.0 && n >= 3) {  // no edge meets the rectangle: it is inside the hull iff its centre is
+    bool inside = true;
+    for (int i = 0; i < n && inside; ++i)
+      inside = cross2(hull[(i + 1) % n] - hull[i], -hull[i]) >= 0.0;
+    if (inside) d = 0.0;
+  }
+  return d;
+}
+}  // namespace
 
 double IntervalPair::at(double f, RelativeState* rel) const {
   const BoxFrame fe(interpolate_box(e0, e1, f)), fa(interpolate_box(a0, a1, f));
@@ -33,12 +55,20 @@ double IntervalPair::at(double f, RelativeState* rel) const {
     }
     rel->agent_hl = fa.hl;
     rel->agent_hw = fa.hw;
+    const auto ca = fa.corners();
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector2d w = ca[i] - fe.center;
+      rel->agent_corners[i] = Eigen::Vector2d(fe.ax.dot(w), fe.ay.dot(w));
+    }
+    rel->ego_hl = fe.hl;
+    rel->ego_hw = fe.hw;
     rel->center_distance = (fe.center - fa.center).norm();
   }
   return distance(fe, fa);
 }
 
-double IntervalPair::disk_bound() const {
+double IntervalPair::disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0,
+                                const OrientedBox& a1) {
   const Eigen::Vector2d u0 = e0.center - a0.center, u1 = e1.center - a1.center;
   return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) - std::max(half_diagonal(e0), half_diagonal(e1)) -
          std::max(half_diagonal(a0), half_diagonal(a1));
@@ -46,25 +76,14 @@ double IntervalPair::disk_bound() const {
 
 double IntervalPair::hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
   if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
-  std::array<Eigen::Vector2d, 8> pts, hull;
+  std::array<Eigen::Vector2d, 8> pts;
   for (int i = 0; i < 4; ++i) {
     pts[i] = r0.ego_corners[i];
     pts[4 + i] = r1.ego_corners[i];
   }
-  const int n = convex_hull8(pts, hull);
   // The agent rectangle at every f of the sub-interval lies in the one with the larger extents of its ends
   // (extents move linearly), so the distance to that one is a lower bound.
-  const double hl = std::max(r0.agent_hl, r1.agent_hl), hw = std::max(r0.agent_hw, r1.agent_hw);
-  double d = n == 1 ? local_point_rect_distance(hull[0].x(), hull[0].y(), hl, hw)
-                    : std::numeric_limits<double>::infinity();
-  for (int i = 0; n > 1 && i < n && d > 0.0; ++i)
-    d = std::min(d, local_segment_rect_distance(hull[i], hull[(i + 1) % n], hl, hw));
-  if (d > 0.0 && n >= 3) {  // no edge meets the rectangle: it is inside the hull iff its centre is
-    bool inside = true;
-    for (int i = 0; i < n && inside; ++i)
-      inside = cross2(hull[(i + 1) % n] - hull[i], -hull[i]) >= 0.0;
-    if (inside) d = 0.0;
-  }
+  const double d = rect_hull_distance(pts, std::max(r0.agent_hl, r1.agent_hl), std::max(r0.agent_hw, r1.agent_hw));
   // Second derivative (per unit f) of a relative ego point p(f) + R(phi(f)) v: the agent frame turns at
   // turn_agent_ around the relative centre u(f) (|u| is convex along the interval: at most its larger end),
   // which moves at rel_motion_; the ego turns in that frame at turn_relative_ with |v| <= its half diagonal.
@@ -72,6 +91,76 @@ double IntervalPair::hull_bound(double h, const RelativeState& r0, const Relativ
   const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
                            turn_relative_ * turn_relative_ * ego_radius_;
   return d - 0.125 * h * h * curvature;
+}
+
+double IntervalPair::dual_hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
+  std::array<Eigen::Vector2d, 8> pts;
+  for (int i = 0; i < 4; ++i) {
+    pts[i] = r0.agent_corners[i];
+    pts[4 + i] = r1.agent_corners[i];
+  }
+  const double d = rect_hull_distance(pts, std::max(r0.ego_hl, r1.ego_hl), std::max(r0.ego_hw, r1.ego_hw));
+  // As in hull_bound with the roles swapped: the ego frame turns at turn_ego_ around the relative centre, the
+  // agent turns in it at turn_relative_ with its corners at its half diagonal.
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_ego_ * rel_motion_ + turn_ego_ * turn_ego_ * u +
+                           turn_relative_ * turn_relative_ * agent_radius_;
+  return d - 0.125 * h * h * curvature;
+}
+
+namespace {
+/// A lower bound of the distance from the rectangle [-hl, hl] x [-hw, hw] to the hull of the 8 points p0, p1 (two
+/// footprints' corners, each in order around its box): the largest gap between them along a direction,
+/// over the rectangle's axes and the edge normals of both footprints (separating directions' gaps).
+double axis_gap(const std::array<Eigen::Vector2d, 4>& p0, const std::array<Eigen::Vector2d, 4>& p1, double hl,
+                double hw) {
+  double x0 = p0[0].x(), x1 = x0, y0 = p0[0].y(), y1 = y0;
+  for (int i = 0; i < 4; ++i) {
+    x0 = std::min({x0, p0[i].x(), p1[i].x()});
+    x1 = std::max({x1, p0[i].x(), p1[i].x()});
+    y0 = std::min({y0, p0[i].y(), p1[i].y()});
+    y1 = std::max({y1, p0[i].y(), p1[i].y()});
+  }
+  double gap = std::max({x0 - hl, -hl - x1, y0 - hw, -hw - y1});
+  // Along each footprint's two edge directions u (unit up to rounding, which the callers' slack covers).
+  for (const auto* q : {&p0, &p1}) {
+    for (int e = 0; e < 2; ++e) {
+      const Eigen::Vector2d d = (*q)[e + 1] - (*q)[e];
+      const double len = d.norm();
+      if (!(len > 0.0)) continue;
+      const Eigen::Vector2d u(-d.y() / len, d.x() / len);
+      double lo = u.dot(p0[0]), hi = lo;
+      for (int i = 0; i < 4; ++i) {
+        const double a = u.dot(p0[i]), b = u.dot(p1[i]);
+        lo = std::min({lo, a, b});
+        hi = std::max({hi, a, b});
+      }
+      const double r = hl * std::abs(u.x()) + hw * std::abs(u.y());
+      gap = std::max({gap, lo - r, -r - hi});
+    }
+  }
+  return gap;
+}
+}  // namespace
+
+double IntervalPair::axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
+                           turn_relative_ * turn_relative_ * ego_radius_;
+  return axis_gap(r0.ego_corners, r1.ego_corners, std::max(r0.agent_hl, r1.agent_hl),
+                  std::max(r0.agent_hw, r1.agent_hw)) -
+         0.125 * h * h * curvature;
+}
+
+double IntervalPair::dual_axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
+  const double u = std::max(r0.center_distance, r1.center_distance);
+  const double curvature = 2.0 * turn_ego_ * rel_motion_ + turn_ego_ * turn_ego_ * u +
+                           turn_relative_ * turn_relative_ * agent_radius_;
+  return axis_gap(r0.agent_corners, r1.agent_corners, std::max(r0.ego_hl, r1.ego_hl), std::max(r0.ego_hw, r1.ego_hw)) -
+         0.125 * h * h * curvature;
 }
 
 bool IntervalPair::is_translation() const {
@@ -112,6 +201,12 @@ double IntervalPair::translation_argmin() const {
   return d0 <= dm && d0 <= d1 ? 0.0 : d1 < dm ? 1.0 : (y1 <= y2 ? x1 : x2);
 }
 
+namespace {
+/// Margin of the dual bound's exact pruning: far above the rounding of the distances it is compared with (their
+/// coordinates are differences of map coordinates: 1e-10 m at 1e6 m), far below the search accuracy.
+constexpr double kExactPrune_m = 1e-8;
+}  // namespace
+
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
                      double& best_f) {
   if (best <= 0.0) return best < stop_below;  // distances are >= 0: nothing is lower
@@ -120,6 +215,9 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     RelativeState r0, r1;
   };
   const bool query = stop_below > -std::numeric_limits<double>::infinity();
+  // The root's Lipschitz test needs no relative states (the loop below would drop the root at once).
+  if (0.5 * (d0 + d1 - p.lipschitz()) >= (query ? std::min(best, stop_below) : best) - accuracy_m)
+    return best < stop_below;
   Node stack[64];
   int top = 0;
   stack[top] = {0.0, d0, 1.0, d1, {}, {}};
@@ -130,9 +228,18 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
   while (top > 0) {
     const Node nd = stack[--top];
     const double w = nd.f1 - nd.f0;
-    const double limit = (query ? std::min(best, stop_below) : best) - accuracy_m;
+    const double target = query ? std::min(best, stop_below) : best;
+    const double limit = target - accuracy_m;
     if (0.5 * (nd.d0 + nd.d1 - p.lipschitz() * w) >= limit || w < kMinWidth) continue;
-    if (p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    // The axis bound is below the hull bound: clearing the limit by more than rounding, it drops exactly the
+    // nodes the hull bound would drop, without the hull.
+    if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m || p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    // The dual bounds drop only a node that cannot hold a value below the target (not merely one within the
+    // accuracy of it): searching such a node never lowers best (nor the target), so the search visits the
+    // same values in the same order as without these bounds and returns the same best and best_f, bit for bit.
+    if (p.dual_axis_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m ||
+        p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m)
+      continue;
     const double fm = 0.5 * (nd.f0 + nd.f1);
     RelativeState rm;
     const double dm = p.at(fm, &rm);
