@@ -1,19 +1,22 @@
 #!/usr/bin/env bash
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer), in build-asan/
 # (docs/reliability.md). GCC, RelWithDebInfo at -O1; UBSan does not recover (a finding fails the test).
-#   scripts/sanitize.sh                    CF_ASAN_SCOPE=readers (the default, what CI runs): test_base and test_io
-#                                          (every reader and writer of scenario_io, the map cache, the lane index),
-#                                          instrumented with the libraries they test: measured clean
-#   CF_ASAN_SCOPE=unit scripts/sanitize.sh the unit and property tests of every library (test_base, test_scene,
-#                                          test_io, test_geometry, test_rules, test_core, test_export); not yet run
-#                                          to the end instrumented (docs/reliability.md)
+#   scripts/sanitize.sh                    CF_ASAN_SCOPE=unit (the default, what CI runs): the unit and property
+#                                          tests of every library (test_base, test_scene, test_io, test_geometry,
+#                                          test_rules, test_core, test_export), instrumented with the libraries
+#                                          they test: measured clean, ~2,300 s of CPU (build ~2,130 s, tests
+#                                          ~170 s), about 22 min on an idle 2-core machine without ccache
+#   CF_ASAN_SCOPE=readers scripts/sanitize.sh
+#                                          test_base and test_io only (every reader and writer of scenario_io, the
+#                                          map cache, the lane index): the quick check of a reader change
 #   CF_ASAN_SCOPE=all scripts/sanitize.sh [CTEST_ARGS...]
 #                                          the whole ctest suite, the cfgen binary the CLI tests run included
-#                                          (about an hour on 2 cores: too long for CI's budget)
+#                                          (not measured; about an hour on 2 cores: too long for CI's budget)
 # Left out of `all` (named in docs/reliability.md): the Python package and its tests (an uninstrumented python3
 # would need the ASan runtime preloaded), the benchmark smoke tests (speed programs), the Slurm test (label
 # slurm), the label-quality goal (label quality-goal, as in scripts/test.sh) and the tests labelled asan-slow.
-# CF_ASAN_JOBS=N: build parallelism (default 2). CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 as in scripts/build.sh.
+# Each test program's wall, user and system time is printed. CF_ASAN_JOBS=N: build parallelism (default 2).
+# CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 as in scripts/build.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 onoff() { [ "${1:-1}" = 1 ] && echo ON || echo OFF; }
@@ -30,7 +33,7 @@ cmake -S . -B "$B" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDE
   -DCF_BUILD_TESTS=ON -DCF_BUILD_BENCHMARKS=OFF -DCF_WITH_PYTHON=OFF \
   -DCF_WITH_SYNTH="$(onoff "${CF_WITH_SYNTH:-1}")" -DCF_WITH_EXPORT="$(onoff "${CF_WITH_EXPORT:-1}")" \
   "${launcher[@]}" >/dev/null
-scope=${CF_ASAN_SCOPE:-readers}
+scope=${CF_ASAN_SCOPE:-unit}
 case "$scope" in
   readers) UNIT_TESTS=(base io) ;;
   unit) UNIT_TESTS=(base scene io geometry rules core export) ;;
@@ -53,7 +56,8 @@ if [ "$scope" != all ]; then
   for t in "${UNIT_TESTS[@]}"; do
     [ -x "$B/tests/$t/test_$t" ] || continue  # test_export only with CF_WITH_EXPORT
     echo "sanitize.sh: test_$t"
-    (cd "$B/tests/$t" && "./test_$t" --gtest_brief=1)
+    TIMEFORMAT="sanitize.sh: test_$t took %R s wall (user %U s, sys %S s)"
+    time (cd "$B/tests/$t" && "./test_$t" --gtest_brief=1)
   done
   echo "sanitize.sh: ${UNIT_TESTS[*]/#/test_} passed under ASan+UBSan"
   exit 0
