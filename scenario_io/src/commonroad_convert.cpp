@@ -395,7 +395,9 @@ void CommonRoadConverter::Impl::add_agents(Scene& s, const EgoTrack& e, std::int
       const std::int64_t dt = tr.t_us[i] - t0;
       if (dt >= -kHistoryUs && dt <= kFutureUs) a.trajectory.push_back(dt, tr.pose[i], tr.speed[i]);
     }
-    if (a.trajectory.t_us.front() > 0) {  // a gap at t0: start from the interpolated state
+    // No sample in the window (a gap in the states' time indices around t0) or none before t0: start from the
+    // interpolated state.
+    if (a.trajectory.empty() || a.trajectory.t_us.front() > 0) {
       const scene::EgoState st = tr.state_at(t0, t0);
       scene::Trajectory t2;
       t2.push_back(0, st.pose, st.speed_mps);

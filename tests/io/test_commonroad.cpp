@@ -564,4 +564,28 @@ TEST(CommonRoadFuzzRegression, BoundPointFarAwayDoesNotHangTheConversion) {
   EXPECT_GT(r.stats.egos, 0);
 }
 
+// fuzz_commonroad finding: an obstacle whose states jump from time step 25 to 58 (36 s at timeStepSize 1.1)
+// covers the decision times in that gap but has no state within [-1.5 s, 4 s] of them; the converter read the
+// first time of the empty window (UBSan: reference binding to a null pointer; a crash in Release). Such an agent
+// now starts from its interpolated state at t0 and is extended at constant velocity.
+TEST(CommonRoadFuzzRegression, AStateGapAroundTheDecisionTimeStartsFromTheInterpolatedState) {
+  const std::string file =
+      std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_commonroad/dynamic_obstacle_gap_around_t0_empty_window.xml";
+  auto sc = cf::io::read_commonroad_file(file);
+  ASSERT_TRUE(sc.ok()) << cf::format_diagnostic(sc.diagnostics().front());
+  const auto r = convert_parsed(*sc);
+  ASSERT_FALSE(r.scenes.empty());
+  bool gap_agent_seen = false;
+  for (const auto& s : r.scenes)
+    for (const auto& a : s.agents) {
+      ASSERT_FALSE(a.trajectory.t_us.empty()) << s.id << " agent " << a.id;
+      EXPECT_LE(a.trajectory.t_us.front(), 0) << s.id << " agent " << a.id;
+      EXPECT_GE(a.trajectory.t_us.back(), 4'000'000) << s.id << " agent " << a.id;
+      if (a.predicted && a.trajectory.t_us.front() == 0 && a.trajectory.size() > 1 &&
+          a.trajectory.t_us[1] - a.trajectory.t_us[0] == sc->step_us)
+        gap_agent_seen = true;
+    }
+  EXPECT_TRUE(gap_agent_seen);
+}
+
 }  // namespace
