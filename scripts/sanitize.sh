@@ -14,7 +14,7 @@
 #                                          (not measured; about an hour on 2 cores: too long for CI's budget)
 # Left out of `all` (named in docs/reliability.md): the Python package and its tests (an uninstrumented python3
 # would need the ASan runtime preloaded), the benchmark smoke tests (speed programs), the Slurm test (label
-# slurm), the label-quality goal (label quality-goal, as in scripts/test.sh) and the tests labelled asan-slow.
+# slurm), the label-quality corpus and its goal (label label-corpus) and the tests labelled asan-slow.
 # Each test program's wall, user and system time is printed. CF_ASAN_JOBS=N: build parallelism (default 2).
 # CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 as in scripts/build.sh.
 set -euo pipefail
@@ -62,5 +62,5 @@ if [ "$scope" != all ]; then
   echo "sanitize.sh: ${UNIT_TESTS[*]/#/test_} passed under ASan+UBSan"
   exit 0
 fi
-exclude=${CF_ASAN_EXCLUDE_LABELS-slurm|quality-goal|asan-slow}
+exclude=${CF_ASAN_EXCLUDE_LABELS-slurm|label-corpus|asan-slow}
 ctest --test-dir "$B" --output-on-failure -j2 ${exclude:+-LE "$exclude"} "$@"
