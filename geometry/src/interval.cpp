@@ -74,39 +74,57 @@ double IntervalPair::disk_bound(const OrientedBox& e0, const OrientedBox& e1, co
          std::max(half_diagonal(a0), half_diagonal(a1));
 }
 
-double IntervalPair::hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
-  if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
+namespace {
+/// The 8 corners of one footprint at both ends of a sub-interval (each end in order around its box).
+std::array<Eigen::Vector2d, 8> both_ends(const std::array<Eigen::Vector2d, 4>& c0,
+                                         const std::array<Eigen::Vector2d, 4>& c1) {
   std::array<Eigen::Vector2d, 8> pts;
   for (int i = 0; i < 4; ++i) {
-    pts[i] = r0.ego_corners[i];
-    pts[4 + i] = r1.ego_corners[i];
+    pts[i] = c0[i];
+    pts[4 + i] = c1[i];
   }
+  return pts;
+}
+
+/// How far a corner path can sag below its chord over a sub-interval of width h: 1/8 h^2 times its second
+/// derivative per unit f. The corners are those of a rectangle at `radius` from its centre seen in the other
+/// rectangle's frame, which turns at `frame_turn` around the relative centre (at distance at most `u`: |u| is
+/// convex along the interval, so at most its larger end), which moves at `rel_motion`; the rectangle turns in that
+/// frame at `turn_relative`.
+double corner_sag(double h, double u, double frame_turn, double rel_motion, double turn_relative, double radius) {
+  const double curvature =
+      2.0 * frame_turn * rel_motion + frame_turn * frame_turn * u + turn_relative * turn_relative * radius;
+  return 0.125 * h * h * curvature;
+}
+}  // namespace
+
+double IntervalPair::hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
   // The agent rectangle at every f of the sub-interval lies in the one with the larger extents of its ends
-  // (extents move linearly), so the distance to that one is a lower bound.
-  const double d = rect_hull_distance(pts, std::max(r0.agent_hl, r1.agent_hl), std::max(r0.agent_hw, r1.agent_hw));
-  // Second derivative (per unit f) of a relative ego point p(f) + R(phi(f)) v: the agent frame turns at
-  // turn_agent_ around the relative centre u(f) (|u| is convex along the interval: at most its larger end),
-  // which moves at rel_motion_; the ego turns in that frame at turn_relative_ with |v| <= its half diagonal.
-  const double u = std::max(r0.center_distance, r1.center_distance);
-  const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
-                           turn_relative_ * turn_relative_ * ego_radius_;
-  return d - 0.125 * h * h * curvature;
+  // (extents move linearly), so the distance of the ego corners' hull to that one, less their sag, is a lower bound.
+  const double d = rect_hull_distance(both_ends(r0.ego_corners, r1.ego_corners), std::max(r0.agent_hl, r1.agent_hl),
+                                      std::max(r0.agent_hw, r1.agent_hw));
+  return d - ego_corner_sag(h, r0, r1);
 }
 
 double IntervalPair::dual_hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
   if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
-  std::array<Eigen::Vector2d, 8> pts;
-  for (int i = 0; i < 4; ++i) {
-    pts[i] = r0.agent_corners[i];
-    pts[4 + i] = r1.agent_corners[i];
-  }
-  const double d = rect_hull_distance(pts, std::max(r0.ego_hl, r1.ego_hl), std::max(r0.ego_hw, r1.ego_hw));
-  // As in hull_bound with the roles swapped: the ego frame turns at turn_ego_ around the relative centre, the
-  // agent turns in it at turn_relative_ with its corners at its half diagonal.
-  const double u = std::max(r0.center_distance, r1.center_distance);
-  const double curvature = 2.0 * turn_ego_ * rel_motion_ + turn_ego_ * turn_ego_ * u +
-                           turn_relative_ * turn_relative_ * agent_radius_;
-  return d - 0.125 * h * h * curvature;
+  // As hull_bound with the roles swapped.
+  const double d = rect_hull_distance(both_ends(r0.agent_corners, r1.agent_corners), std::max(r0.ego_hl, r1.ego_hl),
+                                      std::max(r0.ego_hw, r1.ego_hw));
+  return d - agent_corner_sag(h, r0, r1);
+}
+
+double IntervalPair::ego_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const {
+  // The ego corners in the agent frame: that frame turns at turn_agent_, the ego in it at turn_relative_.
+  return corner_sag(h, std::max(r0.center_distance, r1.center_distance), turn_agent_, rel_motion_, turn_relative_,
+                    ego_radius_);
+}
+
+double IntervalPair::agent_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const {
+  // The agent corners in the ego frame: that frame turns at turn_ego_, the agent in it at turn_relative_.
+  return corner_sag(h, std::max(r0.center_distance, r1.center_distance), turn_ego_, rel_motion_, turn_relative_,
+                    agent_radius_);
 }
 
 namespace {
@@ -146,21 +164,15 @@ double axis_gap(const std::array<Eigen::Vector2d, 4>& p0, const std::array<Eigen
 
 double IntervalPair::axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
   if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
-  const double u = std::max(r0.center_distance, r1.center_distance);
-  const double curvature = 2.0 * turn_agent_ * rel_motion_ + turn_agent_ * turn_agent_ * u +
-                           turn_relative_ * turn_relative_ * ego_radius_;
   return axis_gap(r0.ego_corners, r1.ego_corners, std::max(r0.agent_hl, r1.agent_hl),
                   std::max(r0.agent_hw, r1.agent_hw)) -
-         0.125 * h * h * curvature;
+         ego_corner_sag(h, r0, r1);
 }
 
 double IntervalPair::dual_axis_bound(double h, const RelativeState& r0, const RelativeState& r1) const {
   if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
-  const double u = std::max(r0.center_distance, r1.center_distance);
-  const double curvature = 2.0 * turn_ego_ * rel_motion_ + turn_ego_ * turn_ego_ * u +
-                           turn_relative_ * turn_relative_ * agent_radius_;
   return axis_gap(r0.agent_corners, r1.agent_corners, std::max(r0.ego_hl, r1.ego_hl), std::max(r0.ego_hw, r1.ego_hw)) -
-         0.125 * h * h * curvature;
+         agent_corner_sag(h, r0, r1);
 }
 
 bool IntervalPair::is_translation() const {

@@ -49,6 +49,10 @@ class IntervalPair {
   /// faces a turning ego edge, the case hull_bound() leaves first order. -infinity when the agent's extents
   /// change over the interval.
   double dual_hull_bound(double h, const RelativeState& r0, const RelativeState& r1) const;
+  /// 1/8 h^2 times the second derivative (per unit f) of the ego corners' paths in the agent frame / of the agent
+  /// corners' paths in the ego frame: how far they sag below their chords over a sub-interval of width h.
+  double ego_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const;
+  double agent_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const;
 
   /// Cheaper, weaker forms of hull_bound() and dual_hull_bound() (never above them): instead of the hull's
   /// distance, its largest gap along the rectangle's axes and both end footprints' edge normals, with the same

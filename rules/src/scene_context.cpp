@@ -530,8 +530,6 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
 
 namespace {
 
-bool is_vru(AgentClass k) { return k == AgentClass::kPedestrian || k == AgentClass::kCyclist; }
-
 double ego_yaw_t0(const cf::scene::Scene& scene) {
   return scene.ego.history.empty() ? 0.0 : scene.ego.current().pose.yaw_rad;
 }

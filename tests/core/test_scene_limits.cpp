@@ -24,20 +24,12 @@ cf::scene::Scene scene_with(std::size_t ring_vertices, std::size_t lanes, std::s
 }
 
 TEST(SceneLimits, WithinEveryLimitNothingIsReported) {
-  SceneLimits lim;
-  lim.max_drivable_vertices = 10;
-  lim.max_polygon_vertices = 10;
-  lim.max_lanes = 3;
-  lim.max_agents = 2;
+  const SceneLimits lim{.max_drivable_vertices = 10, .max_polygon_vertices = 10, .max_lanes = 3, .max_agents = 2};
   EXPECT_TRUE(check_scene_limits(scene_with(10, 3, 2), lim, "s.json").empty());
 }
 
 TEST(SceneLimits, EachExceededLimitIsOneDiagnosticNamingPartSizeLimitAndOption) {
-  SceneLimits lim;
-  lim.max_drivable_vertices = 12;
-  lim.max_polygon_vertices = 10;
-  lim.max_lanes = 3;
-  lim.max_agents = 2;
+  const SceneLimits lim{.max_drivable_vertices = 12, .max_polygon_vertices = 10, .max_lanes = 3, .max_agents = 2};
   auto s = scene_with(11, 4, 3);
   s.map.drivable.push_back(s.map.drivable.front());  // 22 vertices in all
   s.map.lanes[1].centerline.resize(11, {5, 5});

@@ -46,8 +46,6 @@ double lane_half_width(const scene::Lane& lane, const Eigen::Vector2d& q, double
   return w > 0.5 ? 0.5 * w : fallback;
 }
 
-bool is_vru(scene::AgentClass c) { return c == scene::AgentClass::kPedestrian || c == scene::AgentClass::kCyclist; }
-
 bool is_standing_obstacle(const AgentTrack& a, const CueOptions& opt) {
   const bool stopped = a.max_speed < opt.stopped_speed_mps;
   return a.agent->cls == scene::AgentClass::kStaticObstacle || (a.agent->cls == scene::AgentClass::kVehicle && stopped);

@@ -55,7 +55,6 @@ Eigen::Vector2d heading_dir(double yaw);
 Eigen::Vector2d ego_centre(const SceneCues& c);
 /// Lane half width at q from its boundaries (or `fallback` when they are missing or degenerate).
 double lane_half_width(const scene::Lane& lane, const Eigen::Vector2d& q, double fallback);
-bool is_vru(scene::AgentClass c);
 /// A static obstacle, or a vehicle that stays slower than CueOptions::stopped_speed_mps.
 bool is_standing_obstacle(const AgentTrack& a, const CueOptions& opt);
 /// Half width of the ego lane at the ego (the default when the ego lane is unknown).

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -229,15 +230,18 @@ struct Map {
 
 enum class AgentClass { kVehicle, kPedestrian, kCyclist, kStaticObstacle };
 
+/// Vulnerable road users: pedestrians and cyclists.
+inline bool is_vru(AgentClass c) { return c == AgentClass::kPedestrian || c == AgentClass::kCyclist; }
+
 /// Default of the angle beyond which a VRU's heading crosses the ego's (vru.pedestrian_conflict's
 /// `crossing_min_angle_rad`, the cues' `vru_crossing_min_angle_rad`): 30 deg.
-inline constexpr double kVruCrossingMinAngle_rad = 0.52359877559829887;
+inline constexpr double kVruCrossingMinAngle_rad = std::numbers::pi / 6.0;
 
 /// True when `yaw_rad` crosses `ref_yaw_rad`: it differs by more than `min_angle_rad` from both the same and
 /// the opposite direction (so the direction of travel along a box axis does not matter).
 inline bool crosses_heading(double yaw_rad, double ref_yaw_rad, double min_angle_rad) {
   const double diff = std::abs(wrap_angle(yaw_rad - ref_yaw_rad));
-  return diff > min_angle_rad && diff < 3.14159265358979323846 - min_angle_rad;
+  return diff > min_angle_rad && diff < std::numbers::pi - min_angle_rad;
 }
 
 /// Whether a VRU state on a crosswalk takes part in that crosswalk's conflict (docs/rules.md,
