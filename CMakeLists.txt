@@ -31,7 +31,7 @@ include(cmake/warnings.cmake)
 set(CF_VERSION "${PROJECT_VERSION}")
 
 # Modules in dependency order (see ../shared/STYLE.md section 2).
-set(CF_MODULES libcf/base libcf/scene geometry rules scenario_io libcf/core libcf/render)
+set(CF_MODULES libcf/base libcf/scene libcf/track geometry rules scenario_io libcf/core libcf/render)
 if(CF_WITH_SYNTH)
   list(APPEND CF_MODULES libcf/synth)
 endif()

@@ -8,7 +8,7 @@ target_compile_definitions(cf_test_support INTERFACE
   CF_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared")
 target_link_libraries(cf_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
-set(CF_TEST_DIRS base scene geometry io rules core cli render)
+set(CF_TEST_DIRS base scene track geometry io rules core cli render)
 if(CF_WITH_SYNTH)
   list(APPEND CF_TEST_DIRS synth quality)
 endif()

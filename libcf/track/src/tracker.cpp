@@ -1,0 +1,269 @@
+// The embedded tracker: reference on the tick grid, nuPlan's one-step lateral LQR, a longitudinal PI with
+// feed-forward, the bicycle plant; errors at the requested samples. See tracker.hpp for the control laws.
+#include "cf/track/tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace cf::track {
+namespace {
+
+/// The requested motion at one tick, with what the controller needs from the interval it lies in.
+struct RefPoint {
+  Pose2 pose;
+  double speed_mps = 0.0;       ///< reference speed (the interval's speed profile)
+  double accel_mps2 = 0.0;      ///< its derivative (feed-forward)
+  double path_speed_mps = 0.0;  ///< signed speed along the reference curve (the linearisation speed)
+  double curvature_1pm = 0.0;   ///< curvature of the reference curve, within the bicycle's maximum
+};
+
+/// Indices of the valid samples in [0, horizon].
+std::vector<std::size_t> used_samples(const cf::scene::Trajectory& tr, std::int64_t horizon_us) {
+  std::vector<std::size_t> idx;
+  for (std::size_t i = 0; i < tr.size(); ++i)
+    if (tr.is_valid(i) && tr.t_us[i] >= 0 && tr.t_us[i] <= horizon_us) idx.push_back(i);
+  return idx;
+}
+
+/// The car's inputs at t0: the first interval's mean curvature (kinematics.feasibility's heading change /
+/// max(chord, min_step)) and mean acceleration, so that a car already turning or braking as requested starts so,
+/// while a requested jump gets no head start (the scene records no steering angle).
+std::pair<double, double> first_interval_motion(const cf::scene::Trajectory& tr, std::size_t i, std::size_t j,
+                                                const TrackerConfig& cfg) {
+  const double dpsi = wrap_angle(tr.pose[j].yaw_rad - tr.pose[i].yaw_rad);
+  const double ds = (tr.pose[j].position - tr.pose[i].position).norm();
+  const double dt = static_cast<double>(tr.t_us[j] - tr.t_us[i]) * 1e-6;
+  const double sg = tr.speed_mps[i] + tr.speed_mps[j] < 0.0 ? -1.0 : 1.0;
+  return {sg * dpsi / std::max(ds, cfg.min_step_m), (tr.speed_mps[j] - tr.speed_mps[i]) / dt};
+}
+
+/// One interval of the requested motion as the controller sees it: the cubic Hermite curve through both
+/// samples with their headings as tangents (tangent length = chord length, C1 across samples), traversed with
+/// the speed profile of linearly varying acceleration that matches both requested speeds and covers the chord
+/// length on time (constant acceleration when the samples agree with one).
+struct Interval {
+  Eigen::Vector2d p0, p1, m0, m1;  ///< Hermite end points and tangents
+  double yaw0 = 0.0, dpsi_rad = 0.0;
+  double v0 = 0.0, v1 = 0.0;       ///< requested speeds at both ends
+  double length_m = 0.0;           ///< chord length
+  double dt_s = 0.0;
+  bool backward = false;           ///< the chord points against the mean heading (reversing)
+  double max_curvature = 0.0;      ///< the bicycle's, tan(max_steer) / L
+};
+
+Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size_t j, const TrackerConfig& cfg) {
+  Interval iv;
+  iv.p0 = tr.pose[i].position;
+  iv.p1 = tr.pose[j].position;
+  iv.yaw0 = tr.pose[i].yaw_rad;
+  iv.dpsi_rad = wrap_angle(tr.pose[j].yaw_rad - tr.pose[i].yaw_rad);
+  const Eigen::Vector2d d = iv.p1 - iv.p0;
+  const double psi_m = iv.yaw0 + 0.5 * iv.dpsi_rad;
+  iv.backward = d.x() * std::cos(psi_m) + d.y() * std::sin(psi_m) < 0.0;
+  iv.length_m = d.norm();
+  const double c = iv.backward ? -iv.length_m : iv.length_m;
+  iv.m0 = c * Eigen::Vector2d(std::cos(iv.yaw0), std::sin(iv.yaw0));
+  iv.m1 = c * Eigen::Vector2d(std::cos(tr.pose[j].yaw_rad), std::sin(tr.pose[j].yaw_rad));
+  iv.v0 = tr.speed_mps[i];
+  iv.v1 = tr.speed_mps[j];
+  iv.dt_s = static_cast<double>(tr.t_us[j] - tr.t_us[i]) * 1e-6;
+  iv.max_curvature = std::tan(cfg.limits.max_steer_rad) / cfg.limits.wheelbase_m;
+  return iv;
+}
+
+/// The reference at fraction f in [0, 1] of the interval's duration.
+RefPoint interval_at(const Interval& iv, double f) {
+  // Timing: curve parameter sigma(t) = distance covered / chord length, from the speed profile.
+  double sigma = f, dsigma = 1.0 / iv.dt_s, speed = iv.v0 + f * (iv.v1 - iv.v0), accel = (iv.v1 - iv.v0) / iv.dt_s;
+  if (iv.length_m > 1e-6 && iv.v0 * iv.v1 >= 0.0) {
+    const double sg = iv.v0 + iv.v1 < 0.0 ? -1.0 : 1.0;
+    const double u0 = sg * iv.v0, du = sg * (iv.v1 - iv.v0), T = iv.dt_s, tau = f * T;
+    const double jerk = (6.0 * du * T - 12.0 * (iv.length_m - u0 * T)) / (T * T * T);
+    const double a0 = (du - 0.5 * jerk * T * T) / T;
+    const double u = u0 + a0 * tau + 0.5 * jerk * tau * tau;
+    sigma = std::clamp((u0 * tau + 0.5 * a0 * tau * tau + jerk * tau * tau * tau / 6.0) / iv.length_m, 0.0, 1.0);
+    dsigma = u / iv.length_m;
+    speed = sg * u;
+    accel = sg * (a0 + jerk * tau);
+  }
+  const double t = sigma, t2 = t * t, t3 = t2 * t;
+  const Eigen::Vector2d p = (2 * t3 - 3 * t2 + 1) * iv.p0 + (t3 - 2 * t2 + t) * iv.m0 + (3 * t2 - 2 * t3) * iv.p1 + (t3 - t2) * iv.m1;
+  const Eigen::Vector2d d1 =
+      (6 * t2 - 6 * t) * (iv.p0 - iv.p1) + (3 * t2 - 4 * t + 1) * iv.m0 + (3 * t2 - 2 * t) * iv.m1;
+  const Eigen::Vector2d d2 = (12 * t - 6) * (iv.p0 - iv.p1) + (6 * t - 4) * iv.m0 + (6 * t - 2) * iv.m1;
+  const double n = d1.norm(), sg = iv.backward ? -1.0 : 1.0;
+  RefPoint r;
+  r.pose.position = p;
+  r.pose.yaw_rad = n > 1e-9 ? std::atan2(sg * d1.y(), sg * d1.x()) : wrap_angle(iv.yaw0 + sigma * iv.dpsi_rad);
+  r.speed_mps = speed;
+  r.accel_mps2 = accel;
+  r.path_speed_mps = sg * n * dsigma;
+  // Signed curvature per signed arc length (the sign of the cross product flips with the direction of travel
+  // and so does the arc length); 0 on a degenerate (standing) interval.
+  const double kappa = n > 1e-3 ? (d1.x() * d2.y() - d1.y() * d2.x()) / (n * n * n) : 0.0;
+  r.curvature_1pm = std::clamp(kappa, -iv.max_curvature, iv.max_curvature);
+  return r;
+}
+
+/// The reference at every tick time, then `lookahead_steps` more ticks continuing the last interval.
+std::vector<RefPoint> reference_on_ticks(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx,
+                                         const std::vector<std::int64_t>& ticks, const TrackerConfig& cfg) {
+  std::vector<RefPoint> ref;
+  ref.reserve(ticks.size() + static_cast<std::size_t>(cfg.lookahead_steps));
+  std::size_t seg = 0;  // interval idx[seg] .. idx[seg + 1]
+  Interval iv = make_interval(tr, idx[0], idx[1], cfg);
+  for (const std::int64_t t : ticks) {
+    while (seg + 2 < idx.size() && t > tr.t_us[idx[seg + 1]]) {
+      ++seg;
+      iv = make_interval(tr, idx[seg], idx[seg + 1], cfg);
+    }
+    const std::int64_t t0 = tr.t_us[idx[seg]], t1 = tr.t_us[idx[seg + 1]];
+    ref.push_back(interval_at(iv, static_cast<double>(t - t0) / static_cast<double>(t1 - t0)));
+  }
+  for (int k = 0; k < cfg.lookahead_steps; ++k) ref.push_back(ref.back());
+  return ref;
+}
+
+/// Longitudinal PI with feed-forward (nuPlan's stopping controller near a standstill).
+double accel_command(const BicycleState& s, const RefPoint& r, double station_error_m, const TrackerConfig& cfg) {
+  if (r.speed_mps >= 0.0 && r.speed_mps <= cfg.stopping_speed_mps && std::abs(s.speed_mps) <= cfg.stopping_speed_mps)
+    return -cfg.stopping_gain_1ps * (s.speed_mps - r.speed_mps);
+  return r.accel_mps2 + cfg.speed_gain_1ps * (r.speed_mps - s.speed_mps) + cfg.station_gain_1ps2 * station_error_m;
+}
+
+/// nuPlan's one-step lateral LQR: the steering rate, constant over the lookahead, minimising the weighted
+/// squared error state at its end plus r (rate)^2, on the linearised error model of `ref[k ...]`.
+double steer_rate_command(const BicycleState& s, double lateral_m, double heading_rad, const RefPoint* ref,
+                          const TrackerConfig& cfg, double h) {
+  const double L = cfg.limits.wheelbase_m;
+  double zy = lateral_m, zpsi = heading_rad, zk = std::tan(s.steer_rad) / L;  // zero-input response
+  double by = 0.0, bpsi = 0.0, bk = 0.0;                                      // unit curvature-rate response
+  for (int i = 0; i < cfg.lookahead_steps; ++i) {
+    const double vh = ref[i].path_speed_mps * h;
+    zy += vh * zpsi;
+    zpsi += vh * (zk - ref[i].curvature_1pm);
+    by += vh * bpsi;
+    bpsi += vh * bk;
+    bk += h;
+  }
+  const double c = 1.0 / (L * std::cos(s.steer_rad) * std::cos(s.steer_rad));  // d curvature / d steer
+  by *= c;
+  bpsi *= c;
+  bk *= c;
+  const double num = cfg.q_lateral * by * zy + cfg.q_heading * bpsi * zpsi + cfg.q_curvature * bk * zk;
+  const double den = cfg.q_lateral * by * by + cfg.q_heading * bpsi * bpsi + cfg.q_curvature * bk * bk + cfg.r_steer_rate;
+  return -num / den;
+}
+
+cf::Diagnostic problem(const std::string& field, const std::string& message) {
+  cf::Diagnostic d;
+  d.field = field;
+  d.message = message;
+  return d;
+}
+
+}  // namespace
+
+std::vector<cf::Diagnostic> tracking_input_problems(const cf::scene::Trajectory& tr, std::int64_t horizon_us) {
+  std::vector<cf::Diagnostic> out;
+  const auto k = [](std::size_t i) { return "/" + std::to_string(i); };
+  for (std::size_t i = 0; i < tr.size(); ++i) {
+    const auto& p = tr.pose[i];
+    if (!std::isfinite(p.position.x()) || !std::isfinite(p.position.y()) || !std::isfinite(p.yaw_rad))
+      out.push_back(problem("/poses" + k(i), "non-finite pose"));
+    if (!std::isfinite(tr.speed_mps[i])) out.push_back(problem("/speed_mps" + k(i), "non-finite speed"));
+    if (i > 0 && tr.t_us[i] <= tr.t_us[i - 1])
+      out.push_back(problem("/t_us" + k(i), "timestamps must increase: t_us " + std::to_string(tr.t_us[i]) +
+                                                 " follows " + std::to_string(tr.t_us[i - 1])));
+  }
+  if (!out.empty()) return out;
+  const auto idx = used_samples(tr, horizon_us);
+  if (idx.size() < 2) {
+    out.push_back(problem("/t_us", "tracking needs at least two valid samples in [0, " + std::to_string(horizon_us) +
+                                       "] us, got " + std::to_string(idx.size())));
+  } else if (tr.t_us[idx[0]] != 0) {
+    out.push_back(problem("/t_us" + k(idx[0]), "tracking starts at t0: the first valid sample must be at t_us 0, got " +
+                                                   std::to_string(tr.t_us[idx[0]])));
+  }
+  return out;
+}
+
+cf::Result<TrackResult> track(const cf::scene::Trajectory& tr, const TrackerConfig& cfg) {
+  if (auto problems = tracking_input_problems(tr, cfg.horizon_us); !problems.empty()) return problems;
+  const auto idx = used_samples(tr, cfg.horizon_us);
+  const std::int64_t t_end = tr.t_us[idx.back()];
+  TrackResult out;
+  for (std::int64_t t = 0;; t += cfg.step_us) {
+    out.t_us.push_back(std::min(t, t_end));
+    if (t >= t_end) break;
+  }
+  const std::vector<RefPoint> ref = reference_on_ticks(tr, idx, out.t_us, cfg);
+
+  BicycleState s;
+  s.pose = tr.pose[idx[0]];
+  s.speed_mps = tr.speed_mps[idx[0]];
+  const auto [curvature0, accel0] = first_interval_motion(tr, idx[0], idx[1], cfg);
+  s.steer_rad = std::clamp(std::atan(curvature0 * cfg.limits.wheelbase_m), -cfg.limits.max_steer_rad,
+                           cfg.limits.max_steer_rad);
+  s.accel_mps2 = std::clamp(accel0, -cfg.limits.max_decel_mps2, cfg.limits.max_accel_mps2);
+  out.states.reserve(out.t_us.size());
+  out.states.push_back(s);
+  for (std::size_t k = 0; k + 1 < out.t_us.size(); ++k) {
+    const double h = static_cast<double>(out.t_us[k + 1] - out.t_us[k]) * 1e-6;
+    const RefPoint& r = ref[k];
+    const Eigen::Vector2d d = s.pose.position - r.pose.position;
+    const double c = std::cos(r.pose.yaw_rad), sn = std::sin(r.pose.yaw_rad);
+    const double lateral = -sn * d.x() + c * d.y(), station = -(c * d.x() + sn * d.y());
+    const double heading = wrap_angle(s.pose.yaw_rad - r.pose.yaw_rad);
+    BicycleInput cmd;
+    cmd.accel_mps2 = accel_command(s, r, station, cfg);
+    cmd.steer_rad = s.steer_rad + h * steer_rate_command(s, lateral, heading, &ref[k], cfg, h);
+    s = step(s, limit_input(s, cmd, cfg.limits, h), cfg.limits.wheelbase_m, h);
+    out.states.push_back(s);
+  }
+
+  for (std::size_t n = 1; n < idx.size(); ++n) {
+    const std::size_t i = idx[n];
+    const BicycleState got = out.state_at(tr.t_us[i]);
+    const Eigen::Vector2d d = got.pose.position - tr.pose[i].position;
+    const double c = std::cos(tr.pose[i].yaw_rad), sn = std::sin(tr.pose[i].yaw_rad);
+    SampleError e;
+    e.t_us = tr.t_us[i];
+    e.longitudinal_m = c * d.x() + sn * d.y();
+    e.lateral_m = -sn * d.x() + c * d.y();
+    e.heading_rad = wrap_angle(got.pose.yaw_rad - tr.pose[i].yaw_rad);
+    out.max_lateral_error_m = std::max(out.max_lateral_error_m, std::abs(e.lateral_m));
+    out.max_longitudinal_error_m = std::max(out.max_longitudinal_error_m, std::abs(e.longitudinal_m));
+    out.max_heading_error_rad = std::max(out.max_heading_error_rad, std::abs(e.heading_rad));
+    out.errors.push_back(e);
+  }
+  return out;
+}
+
+BicycleState TrackResult::state_at(std::int64_t t) const {
+  if (t <= t_us.front()) return states.front();
+  if (t >= t_us.back()) return states.back();
+  const auto it = std::upper_bound(t_us.begin(), t_us.end(), t);
+  const std::size_t j = static_cast<std::size_t>(it - t_us.begin()), i = j - 1;
+  if (t_us[i] == t) return states[i];
+  const double f = static_cast<double>(t - t_us[i]) / static_cast<double>(t_us[j] - t_us[i]);
+  BicycleState s = states[j];  // inputs of the step that contains t
+  s.pose.position = states[i].pose.position + f * (states[j].pose.position - states[i].pose.position);
+  s.pose.yaw_rad = wrap_angle(states[i].pose.yaw_rad + f * wrap_angle(states[j].pose.yaw_rad - states[i].pose.yaw_rad));
+  s.speed_mps = states[i].speed_mps + f * (states[j].speed_mps - states[i].speed_mps);
+  return s;
+}
+
+cf::scene::Trajectory TrackResult::resampled(std::int64_t sample_us) const {
+  cf::scene::Trajectory out;
+  const std::int64_t t_end = t_us.back();
+  for (std::int64_t t = 0; t <= t_end; t += sample_us) {
+    const BicycleState s = state_at(t);
+    out.push_back(t, s.pose, s.speed_mps);
+  }
+  if (out.t_us.back() != t_end) out.push_back(t_end, states.back().pose, states.back().speed_mps);
+  return out;
+}
+
+}  // namespace cf::track
