@@ -14,7 +14,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 
 # The libraries linked into the extension must be position independent (a shared object); only these
 # targets change, executables keep their flags.
-foreach(lib cf_base cf_scene cf_geometry cf_rules cf_io cf_core)
+foreach(lib cf_base cf_scene cf_track cf_geometry cf_rules cf_io cf_core)
   if(TARGET ${lib})
     get_target_property(type ${lib} TYPE)
     if(NOT type STREQUAL "INTERFACE_LIBRARY")

@@ -19,6 +19,7 @@ add_library(cf_rules
   src/pedestrian_conflict_rule.cpp
   src/route_consistency_rule.cpp
   src/kinematics_feasibility_rule.cpp
+  src/kinematics_tracking_rule.cpp
   src/comfort_rule.cpp
 )
 add_library(cf::rules ALIAS cf_rules)
@@ -26,5 +27,5 @@ target_include_directories(cf_rules PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(cf_rules PUBLIC cf::geometry cf::scene PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(cf_rules PUBLIC cf::geometry cf::scene cf::track PRIVATE nlohmann_json::nlohmann_json)
 cf_set_warnings(cf_rules)

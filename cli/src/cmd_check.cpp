@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -27,6 +28,7 @@ struct CheckOptions {
   std::string target_lane;
   bool json = false;
   bool fail_if_not_executable = false;
+  bool track = false;
 };
 
 void print_diagnostics(const std::vector<cf::Diagnostic>& ds) {
@@ -69,6 +71,25 @@ void print_table(const cf::rules::CheckReport& rep, const std::string& scene_id)
   std::cout << "executable: " << (rep.executable ? "yes" : "no") << "\n";
 }
 
+/// `"tracking":{...}` of --track --json: the errors, per sample, and the tracked motion on the sample grid (a
+/// cfgen.trajectory document, world frame).
+std::string tracking_json(const cf::rules::TrackedCheck& tc) {
+  using cf::rules::format_number;
+  const auto& t = tc.tracking;
+  std::string s = "{\"max_lateral_error_m\":" + format_number(t.max_lateral_error_m) +
+                  ",\"max_longitudinal_error_m\":" + format_number(t.max_longitudinal_error_m) +
+                  ",\"max_heading_error_rad\":" + format_number(t.max_heading_error_rad) + ",\"samples\":[";
+  for (std::size_t i = 0; i < t.errors.size(); ++i) {
+    const auto& e = t.errors[i];
+    s += (i ? ",{" : "{") + std::string("\"t_us\":") + std::to_string(e.t_us) + ",\"lateral_m\":" +
+         format_number(e.lateral_m) + ",\"longitudinal_m\":" + format_number(e.longitudinal_m) +
+         ",\"heading_rad\":" + format_number(e.heading_rad) + "}";
+  }
+  std::string tracked = cf::io::write_trajectory_json(tc.tracked);
+  while (!tracked.empty() && (tracked.back() == '\n' || tracked.back() == ' ')) tracked.pop_back();
+  return s + "],\"tracked\":" + tracked + "}";
+}
+
 int run_check(const CheckOptions& o) {
   cf::rules::Thresholds thresholds;
   if (!o.thresholds.empty()) {
@@ -107,15 +128,33 @@ int run_check(const CheckOptions& o) {
   }
   const auto geo = cf::rules::SceneContext::build(scene.value(), thresholds);
   const cf::rules::RuleEngine engine(std::move(registry).value(), thresholds);
-  const auto rep = engine.check(geo, scene.value(), traj.value(), intent);
+  std::optional<cf::rules::TrackedCheck> tracked;
+  if (o.track) {
+    auto tc = engine.check_tracked(geo, scene.value(), traj.value(), intent);
+    if (!tc) {
+      auto ds = tc.diagnostics();
+      for (auto& d : ds) d.file = o.trajectory;
+      print_diagnostics(ds);
+      return 1;
+    }
+    tracked = std::move(tc).value();
+  }
+  const auto rep = tracked ? tracked->report : engine.check(geo, scene.value(), traj.value(), intent);
   if (o.json) {
     std::cout << "{\"format\":\"cfgen.check\",\"version\":1,\"scene\":" << cf::rules::json_string(scene->id)
               << ",\"executable\":" << (rep.executable ? "true" : "false")
               << ",\"thresholds\":" << cf::rules::thresholds_json(thresholds)
               << ",\"thresholds_digest\":" << cf::rules::json_string(cf::rules::thresholds_digest(thresholds))
-              << ",\"results\":" << cf::rules::results_json(rep.results) << "}\n";
+              << ",\"results\":" << cf::rules::results_json(rep.results);
+    if (tracked) std::cout << ",\"tracking\":" << tracking_json(*tracked);
+    std::cout << "}\n";
   } else {
     print_table(rep, scene->id);
+    if (tracked)
+      std::cout << "tracked (kinematic bicycle, LQR/PI, " << fixed(cf::scene::us_to_seconds(thresholds.tracking.step_us), 1)
+                << " s): max lateral error " << fixed(tracked->tracking.max_lateral_error_m, 3)
+                << " m, max longitudinal error " << fixed(tracked->tracking.max_longitudinal_error_m, 3)
+                << " m; the rules above checked the tracked motion\n";
   }
   return o.fail_if_not_executable && !rep.executable ? 3 : 0;
 }
@@ -131,6 +170,9 @@ void add_check_command(CLI::App& app, int& exit_code) {
   cmd->add_option("--rules", opts->rules, "Rule names or prefixes ending in '.' (default: all)");
   cmd->add_option("--target-lane", opts->target_lane, "Lane the candidate moves into (for lane changes)");
   cmd->add_flag("--json", opts->json, "Print JSON instead of a table");
+  cmd->add_flag("--track", opts->track,
+                "Track the trajectory with the embedded tracker (kinematic bicycle, LQR/PI) and check the tracked "
+                "motion; report the tracking error (docs/planner.md)");
   cmd->add_flag("--fail-if-not-executable", opts->fail_if_not_executable, "Exit 3 when the candidate is not executable");
   cmd->callback([opts, &exit_code]() {
     try {

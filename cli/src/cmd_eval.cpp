@@ -28,6 +28,7 @@ struct EvalArgs {
   std::string scenes;
   std::string thresholds;
   bool skip_invalid = false;
+  bool track = false;
 };
 
 int run_eval(const EvalArgs& a) {
@@ -41,6 +42,10 @@ int run_eval(const EvalArgs& a) {
   const std::optional<rules::Thresholds> loaded = load_thresholds_option(a.thresholds);
   if (!loaded) return 1;
   const rules::Thresholds& th = *loaded;
+  if (a.track && a.scenes.empty()) {
+    std::cerr << "--track: error: needs --scenes (the executed predictions are tracked in their scenes)\n";
+    return 1;
+  }
 
   std::string text;
   if (!read_text_file(a.predictions, text)) {
@@ -89,9 +94,20 @@ int run_eval(const EvalArgs& a) {
         continue;
       }
       const rules::SceneContext geo = rules::SceneContext::build(it->second, th);
-      for (const auto* p : ps)
-        core::add_executed_check(
-            ex, engine.check(geo, it->second, core::prediction_trajectory(*p->prediction, it->second), {}));
+      for (const auto* p : ps) {
+        const scene::Trajectory traj = core::prediction_trajectory(*p->prediction, it->second);
+        if (!a.track) {
+          core::add_executed_check(ex, engine.check(geo, it->second, traj, {}));
+          continue;
+        }
+        auto tc = engine.check_tracked(geo, it->second, traj, {});
+        if (!tc) {  // readers refuse non-finite actions, so this is a bug, not input
+          std::cerr << "cfgen eval: internal error: " << p->prediction->file << ":" << p->prediction->line
+                    << ": cannot track the prediction: " << tc.diagnostics().front().message << "\n";
+          return 2;
+        }
+        core::add_executed_check(ex, tc.value());
+      }
     }
     rep.executed = ex;
   }
@@ -130,6 +146,9 @@ void add_eval_command(CLI::App& app, int& exit_code) {
   sub->add_flag("--json", args->json, "Print the report as JSON");
   sub->add_option("--scenes", args->scenes, "Directory of native scenes: rule-check every executed prediction");
   sub->add_option("--thresholds", args->thresholds, "Rule thresholds for --scenes (default: paper values)");
+  sub->add_flag("--track", args->track,
+                "With --scenes: check each executed prediction as tracked by the embedded tracker (kinematic bicycle, "
+                "LQR/PI) and report the tracking error (docs/planner.md)");
   sub->add_flag("--skip-invalid", args->skip_invalid,
                 "Score the valid lines when some are refused (diagnostics are still printed; exit 0); default: "
                 "no report and exit 1");

@@ -17,6 +17,7 @@ Registry builtin_rules(const Thresholds& t) {
   r.add(make_pedestrian_conflict_rule(t.pedestrian_conflict));
   r.add(make_route_consistency_rule(t.route));
   r.add(make_kinematics_feasibility_rule(t.kinematics));
+  r.add(make_kinematics_tracking_rule(t.tracking));
   r.add(make_comfort_rule(t.comfort));
   return r;
 }

@@ -64,15 +64,47 @@ cf::geometry::Rollout RuleEngine::rollout(const cf::scene::Scene& scene, const c
                                          fp.ref_to_center_m, opt);
 }
 
+cf::track::TrackerConfig tracker_config(const Thresholds& t) {
+  cf::track::TrackerConfig c;
+  c.limits.wheelbase_m = t.tracking.wheelbase_m;
+  c.limits.max_steer_rad = t.tracking.max_steer_rad;
+  c.limits.max_accel_mps2 = t.tracking.max_accel_mps2;
+  c.limits.max_decel_mps2 = t.tracking.max_decel_mps2;
+  c.limits.max_steer_rate_radps = t.tracking.max_steer_rate_radps;
+  c.limits.max_jerk_mps3 = t.tracking.max_jerk_mps3;
+  c.step_us = t.tracking.step_us;
+  c.horizon_us = t.rollout.horizon_us;
+  c.min_step_m = t.kinematics.min_step_m;
+  return c;
+}
+
 CheckReport RuleEngine::check(const SceneContext& geo, const cf::scene::Scene& scene,
                               const cf::scene::Trajectory& ego_ref_trajectory, const CandidateIntent& intent) const {
+  return check_with(geo, scene, ego_ref_trajectory, intent, nullptr);
+}
+
+cf::Result<TrackedCheck> RuleEngine::check_tracked(const SceneContext& geo, const cf::scene::Scene& scene,
+                                                   const cf::scene::Trajectory& requested,
+                                                   const CandidateIntent& intent) const {
+  auto tracking = cf::track::track(requested, tracker_config(thresholds_));
+  if (!tracking) return tracking.diagnostics();
+  TrackedCheck out;
+  out.tracking = std::move(tracking).value();
+  out.tracked = out.tracking.resampled(thresholds_.rollout.sample_us);
+  out.report = check_with(geo, scene, out.tracked, intent, &out.tracking);
+  return out;
+}
+
+CheckReport RuleEngine::check_with(const SceneContext& geo, const cf::scene::Scene& scene,
+                                   const cf::scene::Trajectory& ego_ref_trajectory, const CandidateIntent& intent,
+                                   const cf::track::TrackResult* tracking) const {
   const auto& ro = thresholds_.rollout;
   if (geo.substep_us() != ro.substep_us || geo.sample_us() != ro.sample_us || geo.horizon_us() != ro.horizon_us)
     throw std::invalid_argument("RuleEngine::check: SceneContext built with a different rollout grid");
   const cf::geometry::Rollout ro_ego = rollout(scene, ego_ref_trajectory);
   const StateLanes lanes(geo, ro_ego);
   const AgentOverlay overlay = geo.followers().empty() ? AgentOverlay{} : simulate_followers(geo, ro_ego, thresholds_);
-  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_, &lanes, &overlay};
+  const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_, &lanes, &overlay, tracking};
   CheckReport report;
   report.executable = true;
   for (const auto& rule : registry_.rules()) {
@@ -106,7 +138,7 @@ double decision_threshold(std::string_view rule, const Thresholds& t) {
   if (rule == kPedestrianConflict) return t.pedestrian_conflict.max_speed_mps;
   if (rule == kRouteConsistency) return t.route.max_heading_deviation_rad;
   if (rule == kFollowerBraking) return t.reactive.max_follower_decel_mps2;
-  if (rule == kKinematicsFeasibility || rule == kComfort) return 1.0;  // a ratio (value / limit), limits in t.kinematics
+  if (rule == kKinematicsFeasibility || rule == kComfort || rule == kTracking) return 1.0;  // ratios (value / limit)
   return 0.0;
 }
 
@@ -117,6 +149,7 @@ Verdict rederive(const RuleResult& recorded, const Thresholds& t) {
   if (rule == kBlockedLane) return blocked_decide(recorded.evidence, t).verdict;
   if (rule == kKinematicsFeasibility) return kinematics_decide(recorded.evidence, t).verdict;
   if (rule == kComfort) return comfort_decide(recorded.evidence, t).verdict;
+  if (rule == kTracking) return tracking_decide(recorded.evidence, t).verdict;
   if (recorded.verdict == Verdict::kNotApplicable) return Verdict::kNotApplicable;
   const double m = recorded.measured;
   bool fails = false;

@@ -30,6 +30,7 @@ inline constexpr std::string_view kRouteConsistency = "route.consistency";
 inline constexpr std::string_view kFollowerBraking = "safety.follower_braking";
 inline constexpr std::string_view kKinematicsFeasibility = "kinematics.feasibility";
 inline constexpr std::string_view kComfort = "comfort.nuplan";
+inline constexpr std::string_view kTracking = "kinematics.tracking";
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -126,6 +127,13 @@ struct ComfortMeasure {
   std::size_t samples = 0;
 };
 ComfortMeasure measure_comfort(const cf::scene::Trajectory& tr, std::int64_t horizon_us);
+
+/// kinematics.tracking (kinematics_tracking_rule.cpp): max |lateral| and max |longitudinal| tracking error at the
+/// samples, in evidence-index order, their limits and the decision from the recorded maxima.
+inline constexpr std::size_t kTrackingQuantities = 2;
+const char* tracking_quantity_name(std::size_t q);
+double tracking_limit(std::size_t q, const Thresholds& t);
+RatioDecision tracking_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t);
 
 /// traffic.blocked_lane from its evidence (distance_ahead_m, lateral_clearance_m) per blocker: the verdict,
 /// the measured value (minimum lateral clearance of the blockers in range) and the index of that blocker.

@@ -113,6 +113,16 @@ const std::vector<FieldSpec>& field_table() {
       {"comfort", "max_yaw_rate_radps", &dbl<&Thresholds::comfort, &ComfortConfig::max_yaw_rate_radps>, nullptr, 0, true, kInf},
       {"comfort", "max_yaw_accel_radps2", &dbl<&Thresholds::comfort, &ComfortConfig::max_yaw_accel_radps2>, nullptr, 0, true, kInf},
       {"comfort", "blocking", nullptr, &i64<&Thresholds::comfort, &ComfortConfig::blocking>, 0, false, 1},
+      {"tracking", "enabled", nullptr, &i64<&Thresholds::tracking, &TrackingConfig::enabled>, 0, false, 1},
+      {"tracking", "max_lateral_error_m", &dbl<&Thresholds::tracking, &TrackingConfig::max_lateral_error_m>, nullptr, 0, true, kInf},
+      {"tracking", "max_longitudinal_error_m", &dbl<&Thresholds::tracking, &TrackingConfig::max_longitudinal_error_m>, nullptr, 0, true, kInf},
+      {"tracking", "step_us", nullptr, &i64<&Thresholds::tracking, &TrackingConfig::step_us>, 1, false, 100'000},
+      {"tracking", "max_steer_rate_radps", &dbl<&Thresholds::tracking, &TrackingConfig::max_steer_rate_radps>, nullptr, 0, true, kInf},
+      {"tracking", "max_jerk_mps3", &dbl<&Thresholds::tracking, &TrackingConfig::max_jerk_mps3>, nullptr, 0, true, kInf},
+      {"tracking", "wheelbase_m", &dbl<&Thresholds::tracking, &TrackingConfig::wheelbase_m>, nullptr, 0, true, kInf},
+      {"tracking", "max_steer_rad", &dbl<&Thresholds::tracking, &TrackingConfig::max_steer_rad>, nullptr, 0, true, kPi / 2},
+      {"tracking", "max_accel_mps2", &dbl<&Thresholds::tracking, &TrackingConfig::max_accel_mps2>, nullptr, 0, true, kInf},
+      {"tracking", "max_decel_mps2", &dbl<&Thresholds::tracking, &TrackingConfig::max_decel_mps2>, nullptr, 0, true, kInf},
   };
   return table;
 }
@@ -274,6 +284,8 @@ cf::Result<Thresholds> load_thresholds_json(const std::string& text, const std::
       errors.push_back(make_diag(name, "/rollout/substep_us", "substep_us must divide sample_us"));
     if (r.horizon_us % r.sample_us != 0)
       errors.push_back(make_diag(name, "/rollout/sample_us", "sample_us must divide horizon_us"));
+    if (r.sample_us % t.tracking.step_us != 0)
+      errors.push_back(make_diag(name, "/tracking/step_us", "step_us must divide rollout.sample_us"));
   }
   if (!errors.empty()) return errors;
   return t;

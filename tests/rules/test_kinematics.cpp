@@ -197,3 +197,52 @@ TEST(KinematicsFeasibility, ANonFiniteSampleIsAnInternalError) {
 
 }  // namespace
 }  // namespace cf::rules
+
+namespace cf::rules {
+namespace {
+
+TEST(KinematicsTracking, CheckTrackedChecksTheTrackedMotionAndReportsTheRequestedTracking) {
+  const auto c = test::load_case(std::filesystem::path(CF_TEST_DATA_DIR) / "rules/kinematics.tracking/fail.json");
+  const SceneContext geo = SceneContext::build(c.scene, c.thresholds);
+  const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
+  const auto plain = engine.check(geo, c.scene, c.trajectory, c.intent);
+  const auto tracked = engine.check_tracked(geo, c.scene, c.trajectory, c.intent);
+  ASSERT_TRUE(tracked.ok());
+  // The tracked motion is on the 0.5 s grid and is what the other rules saw.
+  ASSERT_EQ(tracked->tracked.size(), 9u);
+  const auto own = cf::track::track(c.trajectory, tracker_config(c.thresholds));
+  ASSERT_TRUE(own.ok());
+  const auto grid = own->resampled(c.thresholds.rollout.sample_us);
+  for (std::size_t k = 0; k < grid.size(); ++k) EXPECT_EQ(tracked->tracked.pose[k].position, grid.pose[k].position);
+  auto find = [](const CheckReport& r, std::string_view name) {
+    for (const auto& x : r.results)
+      if (x.rule == name) return x;
+    ADD_FAILURE() << "no " << name;
+    return RuleResult{};
+  };
+  // kinematics.tracking reports the tracking of the requested jump in both, not the re-tracking of the motion.
+  const auto t_plain = find(plain, "kinematics.tracking"), t_tracked = find(tracked->report, "kinematics.tracking");
+  EXPECT_EQ(t_plain.verdict, Verdict::kFail);
+  EXPECT_EQ(t_tracked.measured, t_plain.measured);
+  EXPECT_EQ(t_tracked.evidence, t_plain.evidence);
+  EXPECT_DOUBLE_EQ(t_plain.evidence[0].second, tracked->tracking.max_lateral_error_m);
+  // The requested jump moves sideways (sideslip); the tracked car does not.
+  const auto f_plain = find(plain, "kinematics.feasibility"), f_tracked = find(tracked->report, "kinematics.feasibility");
+  EXPECT_EQ(f_plain.verdict, Verdict::kFail);
+  EXPECT_LT(evidence_of(f_tracked, "sideslip_rad"), evidence_of(f_plain, "sideslip_rad"));
+  EXPECT_LT(evidence_of(f_tracked, "sideslip_rad"), c.thresholds.kinematics.max_sideslip_rad);
+}
+
+TEST(KinematicsTracking, CheckTrackedRefusesUntrackableInputWithAPointer) {
+  const auto c = test::load_case(std::filesystem::path(CF_TEST_DATA_DIR) / "rules/kinematics.tracking/pass.json");
+  const SceneContext geo = SceneContext::build(c.scene, c.thresholds);
+  const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
+  cf::scene::Trajectory one;
+  one.push_back(0, c.trajectory.pose[0], 10.0);
+  const auto r = engine.check_tracked(geo, c.scene, one, c.intent);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics().at(0).field, "/t_us");
+}
+
+}  // namespace
+}  // namespace cf::rules

@@ -18,7 +18,7 @@ class NamedRule final : public Rule {
 
 TEST(Registry, BuiltinRulesAreThePaperChecksRouteConsistencyAndFollowerBrakingInNameOrder) {
   const Registry r = builtin_rules(Thresholds{});
-  const std::vector<std::string> expected = {"comfort.nuplan", "kinematics.feasibility", "map.drivable_area", "map.solid_boundary", "route.consistency",
+  const std::vector<std::string> expected = {"comfort.nuplan", "kinematics.feasibility", "kinematics.tracking", "map.drivable_area", "map.solid_boundary", "route.consistency",
                                              "safety.clearance",     "safety.follower_braking", "safety.ttc",
                                              "traffic.blocked_lane", "traffic.stop_line",       "traffic.wrong_way",
                                              "vru.pedestrian_conflict"};
@@ -41,7 +41,7 @@ TEST(Registry, SelectsByNameAndPrefix) {
   EXPECT_EQ(s->names(), (std::vector<std::string>{"safety.clearance", "safety.follower_braking", "safety.ttc", "traffic.stop_line"}));
   auto all = r.select({});
   ASSERT_TRUE(all.ok());
-  EXPECT_EQ(all->size(), 12u);
+  EXPECT_EQ(all->size(), 13u);
   // A prefix must end in '.', a partial name is not a prefix.
   EXPECT_FALSE(r.select({"safety"}).ok());
   EXPECT_FALSE(r.select({"traffic.stop"}).ok());

@@ -156,6 +156,23 @@ TEST(Thresholds, GridMustNest) {
   EXPECT_EQ(r.diagnostics()[0].field, "/rollout/substep_us");
 }
 
+TEST(Thresholds, TrackingStepMustDivideTheSampleStep) {
+  const auto t = load_thresholds_json(R"({"tracking":{"step_us":30000}})", "t.json");
+  ASSERT_FALSE(t.ok());
+  EXPECT_EQ(t.diagnostics().at(0).field, "/tracking/step_us");
+  EXPECT_TRUE(load_thresholds_json(R"({"tracking":{"step_us":50000}})", "t.json").ok());
+}
+
+TEST(Thresholds, TheTrackedCarIsTheKinematicsCar) {
+  // kinematics.tracking drives kinematics.feasibility's car; the fields are separate only because one set is
+  // structural and the other decision thresholds (thresholds.hpp).
+  const Thresholds t;
+  EXPECT_EQ(t.tracking.wheelbase_m, t.kinematics.wheelbase_m);
+  EXPECT_EQ(t.tracking.max_steer_rad, t.kinematics.max_steer_rad);
+  EXPECT_EQ(t.tracking.max_accel_mps2, t.kinematics.max_accel_mps2);
+  EXPECT_EQ(t.tracking.max_decel_mps2, t.kinematics.max_decel_mps2);
+}
+
 TEST(Thresholds, MissingFileIsADiagnostic) {
   auto r = load_thresholds_file("/nonexistent/thresholds.json");
   ASSERT_FALSE(r.ok());

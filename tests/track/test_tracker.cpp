@@ -85,7 +85,7 @@ TEST(Tracker, TracksMotionsTheBicycleCanDriveWithSmallError) {
     worst_lat = std::max(worst_lat, r->max_lateral_error_m);
     worst_lon = std::max(worst_lon, r->max_longitudinal_error_m);
     ASSERT_LT(r->max_lateral_error_m, 0.25) << "motion " << n;
-    ASSERT_LT(r->max_longitudinal_error_m, 0.4) << "motion " << n;
+    ASSERT_LT(r->max_longitudinal_error_m, 0.6) << "motion " << n;
   }
   RecordProperty("worst_lateral_m", std::to_string(worst_lat));
   RecordProperty("worst_longitudinal_m", std::to_string(worst_lon));

@@ -21,6 +21,7 @@ std::string type_of(const json& j) {
 }
 
 double ratio(std::int64_t a, std::int64_t b) { return b == 0 ? 0.0 : static_cast<double>(a) / static_cast<double>(b); }
+double ratio_d(double a, std::int64_t b) { return b == 0 ? 0.0 : a / static_cast<double>(b); }
 
 /// Percent with one decimal, as the paper's tables.
 std::string pct(double x) {
@@ -343,6 +344,16 @@ void add_executed_check(ExecutedCheck& e, const rules::CheckReport& report) {
   if (any) ++e.violating;
 }
 
+void add_executed_check(ExecutedCheck& e, const rules::TrackedCheck& tracked) {
+  add_executed_check(e, tracked.report);
+  e.tracked = true;
+  const auto& t = tracked.tracking;
+  e.max_lateral_error_m = std::max(e.max_lateral_error_m, t.max_lateral_error_m);
+  e.max_longitudinal_error_m = std::max(e.max_longitudinal_error_m, t.max_longitudinal_error_m);
+  e.sum_lateral_error_m += t.max_lateral_error_m;
+  e.sum_longitudinal_error_m += t.max_longitudinal_error_m;
+}
+
 std::string eval_report_text(const EvalReport& r) {
   std::ostringstream os;
   os << "predictions: " << r.predictions << " valid, " << r.matched << " evaluated, " << r.unmatched
@@ -405,6 +416,10 @@ std::string eval_report_text(const EvalReport& r) {
        << pct(ratio(e.violating, e.checked)) << "%)\n";
     for (const auto& [rule, n] : e.per_rule)
       os << "  " << rule << ": " << n << " (" << pct(ratio(n, e.checked)) << "%)\n";
+    if (e.tracked)
+      os << "  checked as tracked (kinematic bicycle, LQR/PI): max lateral error " << e.max_lateral_error_m
+         << " m (mean " << ratio_d(e.sum_lateral_error_m, e.checked) << "), max longitudinal error "
+         << e.max_longitudinal_error_m << " m (mean " << ratio_d(e.sum_longitudinal_error_m, e.checked) << ")\n";
   }
   return os.str();
 }
@@ -456,7 +471,13 @@ std::string eval_report_json(const EvalReport& r) {
       s += (first ? "" : ",") + json_string(rule) + ":" + std::to_string(n);
       first = false;
     }
-    s += "}}";
+    s += "}";
+    if (e.tracked)
+      s += ",\"tracking\":{\"max_lateral_error_m\":" + format_number(e.max_lateral_error_m) +
+           ",\"mean_lateral_error_m\":" + format_number(ratio_d(e.sum_lateral_error_m, e.checked)) +
+           ",\"max_longitudinal_error_m\":" + format_number(e.max_longitudinal_error_m) +
+           ",\"mean_longitudinal_error_m\":" + format_number(ratio_d(e.sum_longitudinal_error_m, e.checked)) + "}";
+    s += "}";
   } else {
     s += ",\"executed\":null";
   }

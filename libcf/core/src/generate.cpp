@@ -159,6 +159,19 @@ void append_kinematics_json(std::string& s, const KinematicsReport& k, const Can
   s.append("}}");
 }
 
+/// `,"tracking":{...}`: the embedded tracker's error as kinematics.tracking recorded it (its evidence), nothing
+/// when the rule did not apply (tracking.enabled = 0).
+void append_tracking_json(std::string& s, const rules::CheckReport& rep) {
+  for (const auto& r : rep.results) {
+    if (r.rule != "kinematics.tracking" || r.evidence.size() != 2) continue;
+    s.append(",\"tracking\":{\"max_lateral_error_m\":");
+    append_number(s, r.evidence[0].second);
+    s.append(",\"max_longitudinal_error_m\":");
+    append_number(s, r.evidence[1].second);
+    s.push_back('}');
+  }
+}
+
 /// The rules that make a candidate non-executable (an informative comfort.nuplan failure is not one).
 std::vector<std::string> failed_rules(const std::vector<rules::RuleResult>& rs, const rules::Thresholds& t) {
   std::vector<std::string> out;
@@ -261,8 +274,9 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
                                std::to_string(fb_checked.report.executable ? kept + 1 : fb_options.size()) +
                                ",\"failing_rules\":[";
   for (std::size_t i = 0; i < fb_failed.size(); ++i) fallback_block += (i ? "," : "") + json_string(fb_failed[i]);
-  fallback_block += "],\"note\":" + json_string(fb.note + "; stops for " + fallback.stop_reason) +
-                    ",\"rules\":" + rules::results_json(fb_checked.report.results) + "}";
+  fallback_block += "],\"note\":" + json_string(fb.note + "; stops for " + fallback.stop_reason);
+  append_tracking_json(fallback_block, fb_checked.report);
+  fallback_block += ",\"rules\":" + rules::results_json(fb_checked.report.results) + "}";
 
   int index = 0;
   auto emit = [&](const InstructionClass& cls, const Candidate& cand, const Checked& c, bool reference,
@@ -326,6 +340,7 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
     }
     j += ",\"kinematics\":";
     append_kinematics_json(j, measure_kinematics(cand.trajectory), cand);
+    append_tracking_json(j, c.report);
     j += "}";
     j += ",\"rules\":";
     rules::append_results_json(j, c.report.results);

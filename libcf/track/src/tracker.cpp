@@ -40,17 +40,47 @@ std::pair<double, double> first_interval_motion(const cf::scene::Trajectory& tr,
 
 /// One interval of the requested motion as the controller sees it: the cubic Hermite curve through both
 /// samples with their headings as tangents (tangent length = chord length, C1 across samples), traversed with
-/// the speed profile of linearly varying acceleration that matches both requested speeds and covers the chord
-/// length on time (constant acceleration when the samples agree with one).
+/// the speed profile of linearly varying acceleration that matches both (scaled) requested speeds and covers the
+/// chord length on time (constant acceleration when the samples agree with one).
 struct Interval {
   Eigen::Vector2d p0, p1, m0, m1;  ///< Hermite end points and tangents
   double yaw0 = 0.0, dpsi_rad = 0.0;
   double v0 = 0.0, v1 = 0.0;       ///< requested speeds at both ends
-  double length_m = 0.0;           ///< chord length
+  double length_m = 0.0;           ///< path length (the arc with the chord and heading change)
   double dt_s = 0.0;
   bool backward = false;           ///< the chord points against the mean heading (reversing)
   double max_curvature = 0.0;      ///< the bicycle's, tan(max_steer) / L
 };
+
+/// Length of the circular arc with this chord and heading change (the interval's path length).
+double arc_length(double chord_m, double dpsi_rad) {
+  const double x = 0.5 * std::min(std::abs(dpsi_rad), 3.0);
+  return x < 1e-4 ? chord_m : chord_m * x / std::sin(x);
+}
+
+/// Path length over the distance the requested speeds cover (linear between the samples) in each interval; 1
+/// when the car stands. Above 1 when the requested speed is a longitudinal speed that ignores a lateral shift (as
+/// cfgen's planner's is), 1 when speeds and positions agree.
+std::vector<double> interval_speed_scales(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx) {
+  std::vector<double> k(idx.size() - 1, 1.0);
+  for (std::size_t n = 0; n + 1 < idx.size(); ++n) {
+    const std::size_t i = idx[n], j = idx[n + 1];
+    const double covered = 0.5 * (std::abs(tr.speed_mps[i]) + std::abs(tr.speed_mps[j])) *
+                           static_cast<double>(tr.t_us[j] - tr.t_us[i]) * 1e-6;
+    const double length = arc_length((tr.pose[j].position - tr.pose[i].position).norm(),
+                                     wrap_angle(tr.pose[j].yaw_rad - tr.pose[i].yaw_rad));
+    if (covered > 1e-6 && length > 1e-6) k[n] = length / covered;
+  }
+  return k;
+}
+
+/// The requested speed at sample idx[n] scaled by the mean scale of its intervals, so that the reference speed
+/// stays continuous across samples.
+double scaled_speed(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx,
+                    const std::vector<double>& k, std::size_t n) {
+  const double before = n > 0 ? k[n - 1] : k[n], after = n < k.size() ? k[n] : k[n - 1];
+  return tr.speed_mps[idx[n]] * 0.5 * (before + after);
+}
 
 Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size_t j, const TrackerConfig& cfg) {
   Interval iv;
@@ -61,8 +91,9 @@ Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size
   const Eigen::Vector2d d = iv.p1 - iv.p0;
   const double psi_m = iv.yaw0 + 0.5 * iv.dpsi_rad;
   iv.backward = d.x() * std::cos(psi_m) + d.y() * std::sin(psi_m) < 0.0;
-  iv.length_m = d.norm();
-  const double c = iv.backward ? -iv.length_m : iv.length_m;
+  const double chord = d.norm();
+  iv.length_m = arc_length(chord, iv.dpsi_rad);
+  const double c = iv.backward ? -chord : chord;
   iv.m0 = c * Eigen::Vector2d(std::cos(iv.yaw0), std::sin(iv.yaw0));
   iv.m1 = c * Eigen::Vector2d(std::cos(tr.pose[j].yaw_rad), std::sin(tr.pose[j].yaw_rad));
   iv.v0 = tr.speed_mps[i];
@@ -74,7 +105,7 @@ Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size
 
 /// The reference at fraction f in [0, 1] of the interval's duration.
 RefPoint interval_at(const Interval& iv, double f) {
-  // Timing: curve parameter sigma(t) = distance covered / chord length, from the speed profile.
+  // Timing: curve parameter sigma(t) = distance covered / path length, from the speed profile.
   double sigma = f, dsigma = 1.0 / iv.dt_s, speed = iv.v0 + f * (iv.v1 - iv.v0), accel = (iv.v1 - iv.v0) / iv.dt_s;
   if (iv.length_m > 1e-6 && iv.v0 * iv.v1 >= 0.0) {
     const double sg = iv.v0 + iv.v1 < 0.0 ? -1.0 : 1.0;
@@ -112,11 +143,18 @@ std::vector<RefPoint> reference_on_ticks(const cf::scene::Trajectory& tr, const 
   std::vector<RefPoint> ref;
   ref.reserve(ticks.size() + static_cast<std::size_t>(cfg.lookahead_steps));
   std::size_t seg = 0;  // interval idx[seg] .. idx[seg + 1]
-  Interval iv = make_interval(tr, idx[0], idx[1], cfg);
+  const std::vector<double> k = interval_speed_scales(tr, idx);
+  auto interval = [&](std::size_t n) {
+    Interval iv = make_interval(tr, idx[n], idx[n + 1], cfg);
+    iv.v0 = scaled_speed(tr, idx, k, n);
+    iv.v1 = scaled_speed(tr, idx, k, n + 1);
+    return iv;
+  };
+  Interval iv = interval(0);
   for (const std::int64_t t : ticks) {
     while (seg + 2 < idx.size() && t > tr.t_us[idx[seg + 1]]) {
       ++seg;
-      iv = make_interval(tr, idx[seg], idx[seg + 1], cfg);
+      iv = interval(seg);
     }
     const std::int64_t t0 = tr.t_us[idx[seg]], t1 = tr.t_us[idx[seg + 1]];
     ref.push_back(interval_at(iv, static_cast<double>(t - t0) / static_cast<double>(t1 - t0)));
@@ -189,8 +227,18 @@ std::vector<cf::Diagnostic> tracking_input_problems(const cf::scene::Trajectory&
   return out;
 }
 
-cf::Result<TrackResult> track(const cf::scene::Trajectory& tr, const TrackerConfig& cfg) {
-  if (auto problems = tracking_input_problems(tr, cfg.horizon_us); !problems.empty()) return problems;
+cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerConfig& cfg) {
+  if (auto problems = tracking_input_problems(world, cfg.horizon_us); !problems.empty()) return problems;
+  // Track in the frame of the t0 pose, so that the result does not depend on where the scene lies (rigid-motion
+  // invariance of the labels, docs/reliability.md); states are moved back to the world frame at the end.
+  const Pose2 origin = world.pose[used_samples(world, cfg.horizon_us).front()];
+  const double oc = std::cos(origin.yaw_rad), os = std::sin(origin.yaw_rad);
+  cf::scene::Trajectory tr = world;
+  for (auto& p : tr.pose) {
+    const Eigen::Vector2d d = p.position - origin.position;
+    p.position = Eigen::Vector2d(oc * d.x() + os * d.y(), -os * d.x() + oc * d.y());
+    p.yaw_rad = wrap_angle(p.yaw_rad - origin.yaw_rad);
+  }
   const auto idx = used_samples(tr, cfg.horizon_us);
   const std::int64_t t_end = tr.t_us[idx.back()];
   TrackResult out;
@@ -237,6 +285,11 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& tr, const TrackerConf
     out.max_longitudinal_error_m = std::max(out.max_longitudinal_error_m, std::abs(e.longitudinal_m));
     out.max_heading_error_rad = std::max(out.max_heading_error_rad, std::abs(e.heading_rad));
     out.errors.push_back(e);
+  }
+  for (auto& st : out.states) {
+    const Eigen::Vector2d q = st.pose.position;
+    st.pose.position = origin.position + Eigen::Vector2d(oc * q.x() - os * q.y(), os * q.x() + oc * q.y());
+    st.pose.yaw_rad = wrap_angle(st.pose.yaw_rad + origin.yaw_rad);
   }
   return out;
 }

@@ -7,7 +7,9 @@
 #include "cf/rules/registry.hpp"
 #include "cf/rules/rule.hpp"
 #include "cf/rules/scene_context.hpp"
+#include "cf/base/result.hpp"
 #include "cf/rules/thresholds.hpp"
+#include "cf/track/tracker.hpp"
 
 namespace cf::rules {
 
@@ -16,6 +18,16 @@ struct CheckReport {
   std::vector<RuleResult> results;  ///< in rule-name order
   bool executable = false;          ///< every applicable rule passed and none failed internally
 };
+
+/// `RuleEngine::check_tracked`: the rules on the tracked motion, and the tracking itself.
+struct TrackedCheck {
+  CheckReport report;               ///< every rule on `tracked`; kinematics.tracking reports `tracking`
+  cf::track::TrackResult tracking;  ///< the requested trajectory's tracking (0.1 s states, errors at its samples)
+  cf::scene::Trajectory tracked;    ///< tracking.resampled(rollout.sample_us): the motion the rules checked
+};
+
+/// The tracker of the thresholds: the tracking.* car and step, kinematics.min_step_m, rollout.horizon_us.
+cf::track::TrackerConfig tracker_config(const Thresholds& t);
 
 class RuleEngine {
  public:
@@ -30,6 +42,13 @@ class RuleEngine {
   CheckReport check(const SceneContext& geo, const cf::scene::Scene& scene,
                     const cf::scene::Trajectory& ego_ref_trajectory, const CandidateIntent& intent) const;
 
+  /// `cfgen check --track`: tracks `requested` (cf::track::track with tracker_config), then checks the tracked
+  /// motion on the thresholds' sample grid; kinematics.tracking reports the tracking of `requested`. Fails with
+  /// the tracker's diagnostics (JSON pointers into the trajectory; file unset) when `requested` cannot be
+  /// tracked as input (non-finite values, non-increasing times, fewer than two samples, no sample at t0).
+  cf::Result<TrackedCheck> check_tracked(const SceneContext& geo, const cf::scene::Scene& scene,
+                                         const cf::scene::Trajectory& requested, const CandidateIntent& intent) const;
+
   /// Rolls out `ego_ref_trajectory` with the scene's ego footprint on the thresholds' grid.
   cf::geometry::Rollout rollout(const cf::scene::Scene& scene, const cf::scene::Trajectory& ego_ref_trajectory) const;
 
@@ -37,6 +56,8 @@ class RuleEngine {
   const Thresholds& thresholds() const { return thresholds_; }
 
  private:
+  CheckReport check_with(const SceneContext& geo, const cf::scene::Scene& scene, const cf::scene::Trajectory& traj,
+                         const CandidateIntent& intent, const cf::track::TrackResult* tracking) const;
   Registry registry_;
   Thresholds thresholds_;
 };

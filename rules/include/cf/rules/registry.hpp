@@ -47,6 +47,7 @@ std::shared_ptr<const Rule> make_route_consistency_rule(const RouteConfig& c);
 std::shared_ptr<const Rule> make_follower_braking_rule(const ReactiveConfig& c);
 std::shared_ptr<const Rule> make_kinematics_feasibility_rule(const KinematicsConfig& c);
 std::shared_ptr<const Rule> make_comfort_rule(const ComfortConfig& c);
+std::shared_ptr<const Rule> make_kinematics_tracking_rule(const TrackingConfig& c);
 
 /// All twelve built-in rules (the paper's checks, route.consistency, safety.follower_braking,
 /// kinematics.feasibility and the informative comfort.nuplan).

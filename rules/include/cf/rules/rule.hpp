@@ -12,6 +12,7 @@
 #include "cf/geometry/rollout.hpp"
 #include "cf/rules/thresholds.hpp"
 #include "cf/scene/scene.hpp"
+#include "cf/track/tracker.hpp"
 
 namespace cf::rules {
 
@@ -98,6 +99,9 @@ struct CheckContext {
   const StateLanes* state_lanes = nullptr;
   /// Reactive followers' tracks for this candidate (reactive.hpp), or nullptr: then every agent keeps its log.
   const AgentOverlay* overlay = nullptr;
+  /// RuleEngine::check_tracked: the tracking of the requested trajectory, `trajectory` being its tracked motion;
+  /// kinematics.tracking reports it instead of tracking `trajectory`. nullptr otherwise.
+  const cf::track::TrackResult* tracking = nullptr;
 };
 
 /// A check. Stateless: `check` is const and thread-safe; it never reads files, prints or touches globals.

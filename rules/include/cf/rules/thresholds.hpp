@@ -165,6 +165,33 @@ struct ComfortConfig {
   std::int64_t blocking = 0;            ///< 1: a comfort failure makes the candidate non-executable; 0: recorded only
 };
 
+/// kinematics.tracking: the embedded tracker (libcf/track: a kinematic bicycle driven by nuPlan's lateral LQR and a
+/// longitudinal PI) follows the candidate within these errors at its samples (cfgen's addition, not in the paper;
+/// docs/rules.md and docs/planner.md). The two error bounds are decision thresholds, the rest structural. The
+/// tracked car is kinematics.feasibility's (same defaults and sources; a unit test keeps them equal); it has its
+/// own fields because they change what the tracker measures, while the kinematics.* limits are decision thresholds
+/// that `rederive` re-applies exactly.
+struct TrackingConfig {
+  std::int64_t enabled = 0;               ///< 1: every candidate is tracked; 0: kinematics.tracking not applicable
+                                          ///< except under check_tracked (--track). Off by default until the
+                                          ///< tracker passes the rigid-motion invariance test (stop profiles)
+  double max_lateral_error_m = 0.5;       ///< the clearance margin (Algorithm 1 line 10, 0.50 m): a car that cannot
+                                          ///< come closer to the drawn motion voids the clearance certified on it;
+                                          ///< 2.6x the tracker's worst on motions the bicycle itself drives (0.19 m)
+  double max_longitudinal_error_m = 1.0;  ///< the stop-line margin (Algorithm 1 line 19, 1.0 m); 1.8x the tracker's
+                                          ///< worst on motions the bicycle itself drives (0.54 m)
+  std::int64_t step_us = 100'000;         ///< controller and integration step (0.1 s, nuPlan's); divides
+                                          ///< rollout.sample_us; structural
+  double max_steer_rate_radps = 0.9;      ///< front-wheel steering rate limit: ~770 deg/s at the steering wheel through
+                                          ///< a 15:1 ratio, fast emergency steering; cfgen's choice, structural
+  double max_jerk_mps3 = 25.0;            ///< acceleration rate limit: full braking (9 m/s^2) built up in 0.36 s, a
+                                          ///< typical brake rise time; cfgen's choice, structural
+  double wheelbase_m = 2.7;               ///< = kinematics.wheelbase_m (a compact car), structural
+  double max_steer_rad = 0.6;             ///< = kinematics.max_steer_rad (3.98 m minimum radius), structural
+  double max_accel_mps2 = 6.0;            ///< = kinematics.max_accel_mps2, structural
+  double max_decel_mps2 = 9.0;            ///< = kinematics.max_decel_mps2 (full ABS braking), structural
+};
+
 /// All thresholds of the rule engine. Recorded (as JSON plus digest) with every output.
 struct Thresholds {
   RolloutConfig rollout;
@@ -180,6 +207,7 @@ struct Thresholds {
   ReactiveConfig reactive;
   KinematicsConfig kinematics;
   ComfortConfig comfort;
+  TrackingConfig tracking;
 };
 
 }  // namespace cf::rules

@@ -134,6 +134,11 @@ struct ExecutedCheck {
   std::int64_t no_scene = 0;     ///< of which the scene was not found
   std::int64_t violating = 0;    ///< checked predictions with at least one failed rule (or internal error)
   std::map<std::string, std::int64_t> per_rule;  ///< checked predictions failing each rule
+  /// --track: the rules checked each prediction's motion as tracked by the embedded tracker; its errors (each
+  /// prediction's max over its 8 samples), maximum and sum over the checked predictions.
+  bool tracked = false;
+  double max_lateral_error_m = 0.0, sum_lateral_error_m = 0.0;
+  double max_longitudinal_error_m = 0.0, sum_longitudinal_error_m = 0.0;
 };
 
 /// Everything `cfgen eval` reports.
@@ -184,6 +189,8 @@ std::array<double, 8> path_tangent_yaw(const std::array<Eigen::Vector2d, 8>& pat
 
 /// Adds one executed prediction's rule check to `e` (checked, violating, per_rule).
 void add_executed_check(ExecutedCheck& e, const rules::CheckReport& report);
+/// The same for a tracked check (`cfgen eval --track`): also adds its tracking errors.
+void add_executed_check(ExecutedCheck& e, const rules::TrackedCheck& tracked);
 
 /// Human-readable report (IAC-F1 per class, Table 12 layout, coverage, executed-rule violations).
 std::string eval_report_text(const EvalReport& r);

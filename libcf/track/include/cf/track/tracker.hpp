@@ -6,7 +6,9 @@
 // sample positions with the sample headings as tangents (the motion kinematics.feasibility bounds, made C1: the
 // rollout's straight chord with a separately interpolated heading cannot be driven exactly by any car, and a
 // tracker told to follow it cuts every corner), timed by the speed profile with linearly varying acceleration
-// that matches both requested speeds and the chord length. A kinematic bicycle (bicycle.hpp) starting in the
+// that matches the requested speeds at the samples and covers each chord on time (the requested speeds first
+// scaled, per sample, by how much longer the chords are than the distance they cover: cfgen's planner records
+// longitudinal speeds that ignore a lateral shift). A kinematic bicycle (bicycle.hpp) starting in the
 // requested t0 pose and speed, steering and accelerating as the first interval does on average is driven along it,
 // every `step_us` (0.1 s), by a tracking controller:
 //  * lateral: the one-step LQR of nuPlan's LQRTracker, which NAVSIM's PDM planner and scorer use to track their
@@ -15,7 +17,7 @@
 //    reference speed and curvature over a lookahead, with the steering rate held constant over the lookahead and
 //    chosen to minimise q_lat e_y^2 + q_heading e_psi^2 + q_curv kappa^2 at its end + r (steer rate)^2.
 //    nuPlan's state weights (1, 10, 0); its 1 s lookahead and r = 1 lag behind 0.5 s targets (on random
-//    bicycle motions the median lateral error is 0.49 m), so cfgen looks 0.3 s ahead with r = 0.01 (0.08 m;
+//    bicycle motions the median lateral error is 0.49 m), so cfgen looks 0.3 s ahead with r = 0.01 (0.09 m;
 //    docs/planner.md). The curvature state makes the heading dynamics linear (nuPlan linearises
 //    tan(delta) = delta); the input is converted to a steering rate with d kappa / d delta = 1 / (L cos^2 delta).
 //  * longitudinal: a PI speed controller with acceleration feed-forward, a = a_ref + k_p (v_ref - v) + k_i e_s,
