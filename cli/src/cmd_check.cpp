@@ -100,6 +100,7 @@ int run_check(const CheckOptions& o) {
     }
     thresholds = t.value();
   }
+  if (o.track) thresholds.tracking.blocking = 1;  // under --track an untrackable motion is infeasible
   auto registry = cf::rules::builtin_rules(thresholds).select(o.rules);
   if (!registry) {
     print_diagnostics(registry.diagnostics());

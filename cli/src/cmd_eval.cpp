@@ -39,8 +39,9 @@ int run_eval(const EvalArgs& a) {
   opt.labels.stop_speed_threshold_mps = a.v_stop;
   opt.gamma_sweep = a.gamma_sweep;
   opt.lateral_from_route = a.lateral == "route";
-  const std::optional<rules::Thresholds> loaded = load_thresholds_option(a.thresholds);
+  std::optional<rules::Thresholds> loaded = load_thresholds_option(a.thresholds);
   if (!loaded) return 1;
+  if (a.track) loaded->tracking.blocking = 1;  // under --track an untrackable motion is infeasible
   const rules::Thresholds& th = *loaded;
   if (a.track && a.scenes.empty()) {
     std::cerr << "--track: error: needs --scenes (the executed predictions are tracked in their scenes)\n";

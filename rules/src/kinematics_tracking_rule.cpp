@@ -4,7 +4,8 @@
 // tracking.max_longitudinal_error_m. Reads tracking.* and kinematics.min_step_m through tracker_config.
 // Measured: the larger of max |lateral error| / its limit and max |longitudinal error| / its limit (ratio, fails
 // above 1), ids[0] names that quantity; evidence (0, max |lateral|), (1, max |longitudinal|) so that rederive
-// re-thresholds exactly; first violation = the first sample beyond a limit. Not applicable with fewer than two
+// re-thresholds exactly; first violation = the first sample beyond a limit. Informative (a warning, the candidate
+// stays executable) unless tracking.blocking = 1, which `--track` sets. Not applicable with fewer than two
 // valid samples in [0, horizon] or tracking.enabled = 0 (outside check_tracked). Under RuleEngine::check_tracked it reports the
 // tracking of the requested trajectory (CheckContext::tracking), not of the tracked motion it is given.
 
@@ -35,7 +36,9 @@ double tracking_limit(std::size_t q, const Thresholds& t) {
 
 RatioDecision tracking_decide(const std::vector<std::pair<double, double>>& evidence, const Thresholds& t) {
   RatioDecision d = largest_ratio(evidence, t, tracking_limit);
-  if (d.quantity >= 0) d.verdict = d.ratio > 1.0 ? Verdict::kFail : Verdict::kPass;
+  // Informative unless tracking.blocking (set by --track): beyond a bound it warns, and only a blocking rule fails.
+  if (d.quantity >= 0)
+    d.verdict = d.ratio > 1.0 ? (t.tracking.blocking ? Verdict::kFail : Verdict::kWarn) : Verdict::kPass;
   return d;
 }
 
@@ -84,8 +87,9 @@ class KinematicsTrackingRule final : public Rule {
     const auto q = static_cast<std::size_t>(dec.quantity);
     r.ids.emplace_back(detail::tracking_quantity_name(q));
     r.detail = std::string(detail::tracking_quantity_name(q)) + " " + format_number(max[q]) +
-               (r.verdict == Verdict::kFail ? " above " : " within ") + format_number(detail::tracking_limit(q, t));
-    if (r.verdict == Verdict::kFail) {
+               (r.verdict == Verdict::kPass ? " within " : " above ") + format_number(detail::tracking_limit(q, t)) +
+               (t.tracking.blocking ? "" : " (informative)");
+    if (r.verdict != Verdict::kPass) {
       for (const auto& e : tracking->errors) {
         if (std::abs(e.lateral_m) > t.tracking.max_lateral_error_m ||
             std::abs(e.longitudinal_m) > t.tracking.max_longitudinal_error_m) {

@@ -114,6 +114,7 @@ const std::vector<FieldSpec>& field_table() {
       {"comfort", "max_yaw_accel_radps2", &dbl<&Thresholds::comfort, &ComfortConfig::max_yaw_accel_radps2>, nullptr, 0, true, kInf},
       {"comfort", "blocking", nullptr, &i64<&Thresholds::comfort, &ComfortConfig::blocking>, 0, false, 1},
       {"tracking", "enabled", nullptr, &i64<&Thresholds::tracking, &TrackingConfig::enabled>, 0, false, 1},
+      {"tracking", "blocking", nullptr, &i64<&Thresholds::tracking, &TrackingConfig::blocking>, 0, false, 1},
       {"tracking", "max_lateral_error_m", &dbl<&Thresholds::tracking, &TrackingConfig::max_lateral_error_m>, nullptr, 0, true, kInf},
       {"tracking", "max_longitudinal_error_m", &dbl<&Thresholds::tracking, &TrackingConfig::max_longitudinal_error_m>, nullptr, 0, true, kInf},
       {"tracking", "step_us", nullptr, &i64<&Thresholds::tracking, &TrackingConfig::step_us>, 1, false, 100'000},

@@ -49,8 +49,14 @@ struct Interval {
   double length_m = 0.0;           ///< path length (the arc with the chord and heading change)
   double dt_s = 0.0;
   bool backward = false;           ///< the chord points against the mean heading (reversing)
+  bool standing = false;           ///< the chord is below kStandingChordM: the car stands, the heading turns
   double max_curvature = 0.0;      ///< the bicycle's, tan(max_steer) / L
 };
+
+/// A chord shorter than this is a standing car, not a direction: the samples of a standing ego differ only by
+/// rounding (1e-9 m at UTM-size coordinates), whose direction is noise. A real creep moves 1e-4 m or more per
+/// 0.5 s sample (0.2 mm/s), so this changes no driven interval.
+constexpr double kStandingChordM = 1e-6;
 
 /// Length of the circular arc with this chord and heading change (the interval's path length).
 double arc_length(double chord_m, double dpsi_rad) {
@@ -92,8 +98,10 @@ Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size
   const double psi_m = iv.yaw0 + 0.5 * iv.dpsi_rad;
   iv.backward = d.x() * std::cos(psi_m) + d.y() * std::sin(psi_m) < 0.0;
   const double chord = d.norm();
-  iv.length_m = arc_length(chord, iv.dpsi_rad);
-  const double c = iv.backward ? -chord : chord;
+  iv.standing = chord < kStandingChordM;
+  if (iv.standing) iv.backward = false;
+  iv.length_m = iv.standing ? 0.0 : arc_length(chord, iv.dpsi_rad);
+  const double c = iv.standing ? 0.0 : iv.backward ? -chord : chord;
   iv.m0 = c * Eigen::Vector2d(std::cos(iv.yaw0), std::sin(iv.yaw0));
   iv.m1 = c * Eigen::Vector2d(std::cos(tr.pose[j].yaw_rad), std::sin(tr.pose[j].yaw_rad));
   iv.v0 = tr.speed_mps[i];
@@ -126,13 +134,13 @@ RefPoint interval_at(const Interval& iv, double f) {
   const double n = d1.norm(), sg = iv.backward ? -1.0 : 1.0;
   RefPoint r;
   r.pose.position = p;
-  r.pose.yaw_rad = n > 1e-9 ? std::atan2(sg * d1.y(), sg * d1.x()) : wrap_angle(iv.yaw0 + sigma * iv.dpsi_rad);
+  r.pose.yaw_rad = !iv.standing && n > 1e-9 ? std::atan2(sg * d1.y(), sg * d1.x()) : wrap_angle(iv.yaw0 + sigma * iv.dpsi_rad);
   r.speed_mps = speed;
   r.accel_mps2 = accel;
-  r.path_speed_mps = sg * n * dsigma;
+  r.path_speed_mps = iv.standing ? 0.0 : sg * n * dsigma;
   // Signed curvature per signed arc length (the sign of the cross product flips with the direction of travel
   // and so does the arc length); 0 on a degenerate (standing) interval.
-  const double kappa = n > 1e-3 ? (d1.x() * d2.y() - d1.y() * d2.x()) / (n * n * n) : 0.0;
+  const double kappa = !iv.standing && n > 1e-3 ? (d1.x() * d2.y() - d1.y() * d2.x()) / (n * n * n) : 0.0;
   r.curvature_1pm = std::clamp(kappa, -iv.max_curvature, iv.max_curvature);
   return r;
 }

@@ -823,6 +823,75 @@ case(R, "not_applicable", "a single sample at t0", s1, traj_from(lambda t: (0, 0
      {"verdict": "not_applicable"})
 
 
+# ---------------------------------------------------------------- kinematics.tracking (ratio <= 1)
+# The embedded tracker's error (libcf/track, tested against closed-form motion in tests/track) has no closed
+# form on these inputs, so the error each threshold is placed around is measured by the tracker itself
+# (`cfgen check --track --json` of the build, CFGEN or build/cli/cfgen): these cases pin the rule's semantics
+# (ratio to the bound, +/- 1 % around it, informative unless tracking.blocking, first violation, not
+# applicable), not the controller. Regenerate them whenever the tracker changes.
+R = "kinematics.tracking"
+
+
+def tracked_errors(scene, traj):
+    """(max lateral, max longitudinal) tracking error of traj in scene, from the built cfgen."""
+    import subprocess
+    import tempfile
+    exe = os.environ.get("CFGEN", os.path.join(HERE, "..", "..", "..", "build", "cli", "cfgen"))
+    with tempfile.TemporaryDirectory() as d:
+        sp, tp = os.path.join(d, "scene.json"), os.path.join(d, "traj.json")
+        with open(sp, "w") as f:
+            json.dump(scene, f)
+        with open(tp, "w") as f:
+            json.dump(traj, f)
+        out = subprocess.run([exe, "check", sp, "--trajectory", tp, "--track", "--json", "--rules", R],
+                             check=True, capture_output=True, text=True).stdout
+    t = json.loads(out)["tracking"]
+    return t["max_lateral_error_m"], t["max_longitudinal_error_m"], t["samples"]
+
+
+def first_beyond(samples, max_lat, max_lon=1.0):
+    """First requested sample whose tracking error is beyond a bound (the rule's first_violation_us)."""
+    return next((e["t_us"] for e in samples if abs(e["lateral_m"]) > max_lat or abs(e["longitudinal_m"]) > max_lon),
+                None)
+
+
+BLOCK = {"tracking": {"blocking": 1}}
+s = base_scene("track_pass")
+case(R, "pass", "10 m/s straight: tracked exactly", s, straight(0, 0, 10),
+     {"verdict": "pass", "measured": 0.0, "tolerance": 1e-9, "first_violation_us": None})
+tr = traj_from(lambda t: (10.0 * t, 3.0 if t > 1.25 else 0.0, 0.0, 10.0), step_us=500000)
+lat, lon, samples = tracked_errors(s, tr)
+case(R, "fail", "3 m sideways in 0.5 s at 10 m/s with tracking.blocking = 1: the car cannot follow (lateral "
+     "error %.3f m beyond 0.5 m)" % lat, s, tr,
+     {"verdict": "fail", "measured": max(lat / 0.5, lon / 1.0), "tolerance": 1e-9,
+      "first_violation_us": first_beyond(samples, 0.5)}, thresholds=BLOCK)
+case(R, "informative", "the same sideways jump with the default tracking.blocking = 0: a warning, still executable",
+     s, tr, {"verdict": "warn", "measured": max(lat / 0.5, lon / 1.0), "tolerance": 1e-9,
+             "first_violation_us": first_beyond(samples, 0.5)})
+# A 1 m lane shift within 0.5 s at 10 m/s (heading kept): the error the tracker leaves, bounds 1 % around it.
+tr = traj_from(lambda t: (10.0 * t, 1.0 if t > 2.25 else 0.0, 0.0, 10.0), step_us=500000)
+lat, lon, samples = tracked_errors(s, tr)
+for f, verdict, nm in ((1.01, "pass", "just_inside"), (0.99, "fail", "just_outside")):
+    case(R, nm, "1 m sideways step at 10 m/s, max_lateral_error_m 1 %% %s the tracked error %.4f m" %
+         ("above" if f > 1 else "below", lat), s, tr,
+         {"verdict": verdict, "measured": 1.0 / f, "tolerance": 1e-9,
+          "first_violation_us": first_beyond(samples, lat * f)},
+         thresholds={"tracking": {"blocking": 1, "max_lateral_error_m": lat * f}})
+# Braking at 12 m/s^2 from 20 m/s: the bicycle brakes at most 9 m/s^2 (tracking.max_decel_mps2) and overshoots.
+s20 = base_scene("track_brake", ego_v=20.0)
+tr = braking(0, 20, 12.0)
+tr = {**tr, "t_us": tr["t_us"][::5], "poses": tr["poses"][::5], "speed_mps": tr["speed_mps"][::5]}
+lat, lon, samples = tracked_errors(s20, tr)
+case(R, "too_hard_braking", "brakes at 12 m/s^2 from 20 m/s (0.5 s samples): the car, at most 9 m/s^2, "
+     "overshoots by %.2f m" % lon, s20, tr,
+     {"verdict": "fail", "measured": max(lat / 0.5, lon / 1.0), "tolerance": 1e-9,
+      "first_violation_us": first_beyond(samples, 0.5)}, thresholds=BLOCK)
+case(R, "disabled", "tracking.enabled = 0: not applicable", s, straight(0, 0, 10), {"verdict": "not_applicable"},
+     thresholds={"tracking": {"enabled": 0}})
+case(R, "not_applicable", "one sample: nothing to track", s1, traj_from(lambda t: (0, 0, 0, 10), horizon_us=0),
+     {"verdict": "not_applicable"})
+
+
 def main():
     for rule, name, c in CASES:
         d = os.path.join(HERE, rule)

@@ -174,9 +174,11 @@ struct ComfortConfig {
 /// own fields because they change what the tracker measures, while the kinematics.* limits are decision thresholds
 /// that `rederive` re-applies exactly.
 struct TrackingConfig {
-  std::int64_t enabled = 0;               ///< 1: every candidate is tracked; 0: kinematics.tracking not applicable
-                                          ///< except under check_tracked (--track). Off by default until the
-                                          ///< tracker passes the rigid-motion invariance test (stop profiles)
+  std::int64_t enabled = 1;               ///< 1: every candidate is tracked and its error recorded; 0:
+                                          ///< kinematics.tracking not applicable except under check_tracked
+                                          ///< (--track); structural
+  std::int64_t blocking = 0;              ///< 1: an error beyond the bounds makes the candidate non-executable
+                                          ///< (set by --track); 0: recorded only (a warning), as comfort.blocking
   double max_lateral_error_m = 0.5;       ///< the clearance margin (Algorithm 1 line 10, 0.50 m): a car that cannot
                                           ///< come closer to the drawn motion voids the clearance certified on it;
                                           ///< 2.6x the tracker's worst on motions the bicycle itself drives (0.19 m)
