@@ -72,7 +72,7 @@ void BM_SingleRule(benchmark::State& state) {
   state.SetLabel(name);
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_SingleRule)->DenseRange(0, 11)->Unit(benchmark::kMicrosecond);  // the twelve built-in rules
+BENCHMARK(BM_SingleRule)->DenseRange(0, 12)->Unit(benchmark::kMicrosecond);  // the thirteen built-in rules
 
 void BM_BuildSceneContext(benchmark::State& state) {
   const Scene scene = make_scene();

@@ -107,7 +107,9 @@ class CheckResult:
     beyond its bound: comfort.nuplan unless comfort.blocking);
     ``measured`` is in each rule's unit (+inf for an unbounded TTC); ``first_violation_s`` is NaN where a
     rule was not violated; ``earliest_violation_s`` is the row minimum (NaN: none). ``check_seconds`` is the
-    time spent in the C++ checks (GIL released)."""
+    time spent in the C++ checks (GIL released). With ``check(track=True)``, ``tracking_lateral_error_m`` and
+    ``tracking_longitudinal_error_m`` (N,) hold each candidate's largest tracking error over its 8 targets
+    (m; None otherwise)."""
 
     rules: list
     executable: np.ndarray
@@ -119,6 +121,8 @@ class CheckResult:
     thresholds_digest: str
     check_seconds: float
     jobs: int
+    tracking_lateral_error_m: Optional[np.ndarray] = None
+    tracking_longitudinal_error_m: Optional[np.ndarray] = None
 
     def __len__(self) -> int:
         return int(self.executable.shape[0])
@@ -134,7 +138,7 @@ class CheckResult:
 
 
 def _scene_check(self: Scene, paths, speeds, yaws=None, thresholds=None, target_lane=None, rules=None,
-                 jobs: int = 1) -> CheckResult:
+                 jobs: int = 1, track: bool = False) -> CheckResult:
     """Checks N candidates against every selected rule of this scene.
 
     paths: (N, 8, 2) and speeds: (N, 8) -- the paper's targets at 0.5 .. 4.0 s in the ego frame at t0
@@ -144,11 +148,13 @@ def _scene_check(self: Scene, paths, speeds, yaws=None, thresholds=None, target_
     thresholds: None (paper), a Thresholds, or a thresholds JSON path. target_lane: None, a lane id for
     every candidate, or one (id or None) per candidate (``--target-lane``). rules: selectors as
     ``cfgen check --rules`` (names or prefixes ending in '.'). jobs: threads (0 = all cores); the GIL is
-    released and results are identical for any ``jobs``.
+    released and results are identical for any ``jobs``. track: check each candidate as the embedded
+    tracker (kinematic bicycle, LQR/PI; docs/planner.md) drives it, with tracking.blocking = 1, exactly as
+    ``cfgen check --track``; the result then carries the tracking errors.
     """
     d = self._check(np.asarray(paths, dtype=np.float64), np.asarray(speeds, dtype=np.float64),
                     None if yaws is None else np.asarray(yaws, dtype=np.float64), thresholds, target_lane,
-                    rules, jobs)
+                    rules, jobs, track)
     return CheckResult(**d)
 
 

@@ -73,7 +73,7 @@ class CheckResult:
     """Result of Scene.check for N candidates and R rules (columns in `rules` order)."""
     rules: List[str]
     executable: np.ndarray  # (N,) bool
-    verdict: np.ndarray  # (N, R) int8: PASS / FAIL / NOT_APPLICABLE / ERROR
+    verdict: np.ndarray  # (N, R) int8: PASS / FAIL / NOT_APPLICABLE / ERROR / WARN
     measured: np.ndarray  # (N, R) float64
     threshold: np.ndarray  # (N, R) float64
     first_violation_s: np.ndarray  # (N, R) float64, NaN = not violated
@@ -81,6 +81,8 @@ class CheckResult:
     thresholds_digest: str
     check_seconds: float
     jobs: int
+    tracking_lateral_error_m: Optional[np.ndarray]  # (N,) float64 with check(track=True), else None
+    tracking_longitudinal_error_m: Optional[np.ndarray]  # (N,) float64 with check(track=True), else None
     def __len__(self) -> int: ...
     def failed(self, i: int) -> List[str]: ...
     def column(self, rule: str) -> int: ...
@@ -112,7 +114,7 @@ class Scene:
     def to_json(self) -> str: ...
     def check(self, paths: _Array, speeds: _Array, yaws: Optional[_Array] = None, thresholds: _ThresholdsArg = None,
               target_lane: Union[None, str, Sequence[Optional[str]]] = None,
-              rules: Union[None, str, Sequence[str]] = None, jobs: int = 1) -> CheckResult: ...
+              rules: Union[None, str, Sequence[str]] = None, jobs: int = 1, track: bool = False) -> CheckResult: ...
     def rule_names(self, thresholds: _ThresholdsArg = None, rules: Union[None, str, Sequence[str]] = None) -> List[str]: ...
     def checked_trajectory(self, path: _Array, speed: _Array, yaw: Optional[_Array] = None) -> Dict[str, Any]: ...
     def generate(self, classes: Optional[Sequence[Union[str, int]]] = None, all_classes: bool = False,

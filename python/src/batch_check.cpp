@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -86,12 +87,39 @@ rules::CheckReport check_candidate(const scene::Scene& scene, const CheckSetup& 
   return setup.engine->check(*setup.geo, scene, checked_trajectory(scene, c), intent);
 }
 
+std::shared_ptr<const ThresholdSet> tracking_thresholds(const std::shared_ptr<const ThresholdSet>& t) {
+  if (t->values.tracking.blocking == 1) return t;
+  rules::Thresholds v = t->values;
+  v.tracking.blocking = 1;
+  return make_thresholds(std::move(v), t->file);
+}
+
+namespace {
+
+/// The check of candidate i, tracked when the outputs ask for the tracking errors.
+rules::CheckReport check_one(const scene::Scene& scene, const CheckSetup& setup, const CandidateBatch& b,
+                             const BatchOutputs& out, std::size_t i) {
+  const Candidate8 c = candidate_at(b, i);
+  if (!out.tracking_lateral_error_m) return check_candidate(scene, setup, c, intent_at(b, i));
+  auto tc = setup.engine->check_tracked(*setup.geo, scene, checked_trajectory(scene, c), intent_at(b, i));
+  // The checked trajectory starts at t0 with 9 finite samples (validate_batch): the tracker accepts it.
+  if (!tc) throw std::logic_error("cfgen: cannot track candidate " + std::to_string(i) + ": " +
+                                  tc.diagnostics().front().message);
+  out.tracking_lateral_error_m[i] = tc->tracking.max_lateral_error_m;
+  out.tracking_longitudinal_error_m[i] = tc->tracking.max_longitudinal_error_m;
+  return std::move(tc->report);
+}
+
+}  // namespace
+
 void check_batch(const scene::Scene& scene, const CheckSetup& setup, const CandidateBatch& b,
-                 const BatchOutputs& out, unsigned jobs) {
+                 const BatchOutputs& out, unsigned jobs, bool track) {
+  if (track != (out.tracking_lateral_error_m != nullptr && out.tracking_longitudinal_error_m != nullptr))
+    throw std::logic_error("cfgen: check_batch(track) needs both tracking outputs, and only then");
   const std::size_t R = setup.rule_names.size();
   parallel_for(b.n, jobs, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
-      const rules::CheckReport rep = check_candidate(scene, setup, candidate_at(b, i), intent_at(b, i));
+      const rules::CheckReport rep = check_one(scene, setup, b, out, i);
       if (rep.results.size() != R) throw std::logic_error("cfgen: the engine returned an unexpected number of rules");
       out.executable[i] = rep.executable ? 1 : 0;
       for (std::size_t r = 0; r < R; ++r) {

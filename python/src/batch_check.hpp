@@ -63,10 +63,19 @@ struct BatchOutputs {
   double* measured = nullptr;           ///< n x R, the rule's unit (+inf allowed, e.g. TTC)
   double* threshold = nullptr;          ///< n x R
   double* first_violation_s = nullptr;  ///< n x R, NaN when the rule was not violated
+  /// n each, or null: with `track`, each candidate is checked as tracked (RuleEngine::check_tracked, `cfgen
+  /// check --track`) and its max |lateral| / |longitudinal| tracking error over the 8 targets is written here.
+  double* tracking_lateral_error_m = nullptr;
+  double* tracking_longitudinal_error_m = nullptr;
 };
 
-/// Checks every candidate of `b` on `jobs` threads (Python's GIL must not be needed: no Python here).
+/// Checks every candidate of `b` on `jobs` threads (Python's GIL must not be needed: no Python here). `track`:
+/// as tracked by the embedded tracker (the setup's thresholds should then have tracking.blocking = 1, as
+/// `--track` sets: tracking_thresholds).
 void check_batch(const scene::Scene& scene, const CheckSetup& setup, const CandidateBatch& b,
-                 const BatchOutputs& out, unsigned jobs);
+                 const BatchOutputs& out, unsigned jobs, bool track = false);
+
+/// `t` with tracking.blocking = 1 (what `cfgen check --track` checks with), its own digest.
+std::shared_ptr<const ThresholdSet> tracking_thresholds(const std::shared_ptr<const ThresholdSet>& t);
 
 }  // namespace cf::python

@@ -32,10 +32,10 @@ py::array_t<double> earliest(const py::array_t<double>& fv, std::size_t n, std::
 
 py::dict check(const ScenePtr& s, const DoubleArray& paths, const DoubleArray& speeds,
                const std::optional<DoubleArray>& yaws, const py::object& thresholds, const py::object& target_lane,
-               const py::object& rules, int jobs) {
+               const py::object& rules, int jobs, bool track) {
   const CandidateBatch b = make_batch(paths, speeds, yaws, target_lane);
   validate_batch(b, s->scene());
-  const auto t = resolve_thresholds(thresholds);
+  const auto t = track ? tracking_thresholds(resolve_thresholds(thresholds)) : resolve_thresholds(thresholds);
   const auto selectors = resolve_selectors(rules);
   std::shared_ptr<const CheckSetup> setup;
   {
@@ -55,12 +55,20 @@ py::dict check(const ScenePtr& s, const DoubleArray& paths, const DoubleArray& s
   out.measured = measured.mutable_data();
   out.threshold = threshold.mutable_data();
   out.first_violation_s = first.mutable_data();
+  py::object lateral = py::none(), longitudinal = py::none();
+  if (track) {
+    auto lat = new_array<double>({n}), lon = new_array<double>({n});
+    out.tracking_lateral_error_m = lat.mutable_data();
+    out.tracking_longitudinal_error_m = lon.mutable_data();
+    lateral = lat;
+    longitudinal = lon;
+  }
   const unsigned threads = resolve_jobs(jobs);
   double seconds = 0.0;
   {
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    check_batch(s->scene(), *setup, b, out, threads);
+    check_batch(s->scene(), *setup, b, out, threads, track);
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   py::dict d;
@@ -74,6 +82,8 @@ py::dict check(const ScenePtr& s, const DoubleArray& paths, const DoubleArray& s
   d["thresholds_digest"] = t->digest;
   d["check_seconds"] = seconds;
   d["jobs"] = threads;
+  d["tracking_lateral_error_m"] = lateral;
+  d["tracking_longitudinal_error_m"] = longitudinal;
   return d;
 }
 
@@ -111,7 +121,7 @@ void bind_check(py::module_& m) {
   auto scene = py::reinterpret_borrow<py::class_<SceneHandle, ScenePtr>>(m.attr("Scene"));
   scene.def("_check", &check, py::arg("paths"), py::arg("speeds"), py::arg("yaws") = py::none(),
             py::arg("thresholds") = py::none(), py::arg("target_lane") = py::none(), py::arg("rules") = py::none(),
-            py::arg("jobs") = 1);
+            py::arg("jobs") = 1, py::arg("track") = false);
   scene.def("rule_names", [](const ScenePtr& s, const py::object& thresholds, const py::object& rules) {
     return s->setup(resolve_thresholds(thresholds), resolve_selectors(rules))->rule_names;
   }, py::arg("thresholds") = py::none(), py::arg("rules") = py::none(),

@@ -149,3 +149,33 @@ def test_bad_input_raises_diagnostics():
     with pytest.raises(TypeError):
         scene.check(paths, speeds, thresholds=42)
     assert scene.check(paths[:0], speeds[:0]).verdict.shape == (0, len(scene.rule_names()))
+
+
+def test_track_equals_cfgen_check_track_and_blocks_untrackable_motion(tmp_path):
+    """check(track=True) checks what the embedded tracker drives, as `cfgen check --track` (verdicts, measured
+    values and tracking errors equal), with tracking.blocking = 1; a 2.5 m sideways step within 0.5 s
+    cannot be tracked within 0.5 m."""
+    f = str(EXAMPLES / "multi_lane_leader.json")
+    scene = cfgen.Scene.load(f)
+    paths, speeds = candidates(scene.ego_speed_mps, 4, seed=3)
+    step = np.stack([scene.ego_speed_mps * T, np.where(T > 1.75, 2.5, 0.0)], axis=1)
+    paths = np.concatenate([paths, step[None]])
+    speeds = np.concatenate([speeds, np.full((1, 8), scene.ego_speed_mps)])
+    yaws = np.zeros((5, 8))
+    res = scene.check(paths, speeds, yaws=yaws, track=True)
+    plain = scene.check(paths, speeds, yaws=yaws)
+    assert plain.tracking_lateral_error_m is None and res.tracking_lateral_error_m.shape == (5,)
+    assert res.thresholds_digest != plain.thresholds_digest
+    col = res.column("kinematics.tracking")
+    assert res.tracking_lateral_error_m[4] > 0.5 and res.verdict[4, col] == cfgen.FAIL and not res.executable[4]
+    assert plain.verdict[4, col] == cfgen.WARN  # informative without track
+    for i in range(5):
+        tf = tmp_path / "traj.json"
+        write_trajectory(tf, scene.checked_trajectory(paths[i], speeds[i], yaws[i]))
+        cli = json.loads(run_cli("check", f, "--trajectory", tf, "--json", "--track").stdout)
+        assert_row_equals_cli(res, i, cli)
+        assert res.tracking_lateral_error_m[i] == cli["tracking"]["max_lateral_error_m"]
+        assert res.tracking_longitudinal_error_m[i] == cli["tracking"]["max_longitudinal_error_m"]
+    again = scene.check(paths, speeds, yaws=yaws, track=True, jobs=2)
+    np.testing.assert_array_equal(again.measured, res.measured)
+    np.testing.assert_array_equal(again.tracking_lateral_error_m, res.tracking_lateral_error_m)

@@ -6,12 +6,12 @@
 // above 1), ids[0] names that quantity; evidence (0, max |lateral|), (1, max |longitudinal|) so that rederive
 // re-thresholds exactly; first violation = the first sample beyond a limit. Informative (a warning, the candidate
 // stays executable) unless tracking.blocking = 1, which `--track` sets. Not applicable with fewer than two
-// valid samples in [0, horizon] or tracking.enabled = 0 (outside check_tracked). Under RuleEngine::check_tracked it reports the
+// valid samples in [0, horizon], without a sample at t0 (the detail names the tracker's diagnostic), or with
+// tracking.enabled = 0 (outside check_tracked). Under RuleEngine::check_tracked it reports the
 // tracking of the requested trajectory (CheckContext::tracking), not of the tracked motion it is given.
 
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 
 #include "cf/rules/engine.hpp"
 #include "cf/rules/registry.hpp"
@@ -71,9 +71,10 @@ class KinematicsTrackingRule final : public Rule {
         return r;
       }
       auto res = cf::track::track(ctx.trajectory, tracker_config(t));
-      if (!res) {
+      if (!res) {  // e.g. no sample at t0: nothing to start the car from (--track refuses it as input)
         const auto& d = res.diagnostics().front();
-        throw std::invalid_argument("trajectory " + d.field + ": " + d.message);
+        r.detail = "cannot track: trajectory " + d.field + ": " + d.message;
+        return r;
       }
       own = std::move(res).value();
       tracking = &*own;

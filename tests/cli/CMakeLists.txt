@@ -8,6 +8,7 @@ set(CF_CLI_TEST_SOURCES
   test_cmd_audit.cpp
   test_cmd_audit_quality.cpp
   test_cmd_eval.cpp
+  test_cmd_check.cpp
   test_cmd_render.cpp
   test_cmd_commonroad.cpp
   test_writer_crash.cpp

@@ -347,6 +347,45 @@ TEST(CmdEval, ScenesCountRuleViolationsOfExecutedPredictions) {
   EXPECT_NE(none.err.find("empty_dir_missing: error: no such file or directory"), std::string::npos) << none.err;
 }
 
+// --track: every executed prediction is checked as the embedded tracker drives it. Replaying cfgen's own
+// counterfactual candidates, the tracking error stays small (cfgen's planner builds drivable motion), so no
+// prediction is refused for tracking and the report carries the error statistics; --track needs --scenes.
+TEST(CmdEval, TrackChecksTheTrackedMotionOfExecutedPredictions) {
+  Scratch dir("eval");
+  const auto tuples = generate(kScenes, dir / "t.jsonl");
+  std::vector<json> preds;
+  for (const auto& t : tuples) {
+    if (t.at("origin") == "reference" || t.at("candidate").contains("target_lane_id")) continue;
+    const json& c = t.at("candidate");
+    preds.push_back({{"tuple_id", t.at("tuple_id")}, {"instruction", t.at("instruction").at("text")},
+                     {"path", c.at("path")}, {"speed", c.at("speed")}, {"executability", 1.0}});
+  }
+  ASSERT_GT(preds.size(), 5u);
+  write_jsonl(dir / "p.jsonl", preds);
+  const std::string base = "eval " + (dir / "p.jsonl").string() + " --reference " + (dir / "t.jsonl").string();
+  const CliRun r = run_cfgen(base + " --scenes " + kScenes + " --track --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json ex = json::parse(r.out).at("executed");
+  EXPECT_EQ(ex.at("checked"), preds.size());
+  const json& tk = ex.at("tracking");
+  const double max_lat = tk.at("max_lateral_error_m").get<double>(), mean_lat = tk.at("mean_lateral_error_m").get<double>();
+  EXPECT_GT(max_lat, 0.0);
+  EXPECT_LE(mean_lat, max_lat);
+  EXPECT_LT(max_lat, 0.5);
+  EXPECT_LE(tk.at("mean_longitudinal_error_m").get<double>(), tk.at("max_longitudinal_error_m").get<double>());
+  EXPECT_LT(tk.at("max_longitudinal_error_m").get<double>(), 1.0);
+  EXPECT_FALSE(ex.at("per_rule").contains("kinematics.tracking")) << ex.dump();
+  // Without --track the report has no tracking block.
+  const CliRun plain = run_cfgen(base + " --scenes " + kScenes + " --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_FALSE(json::parse(plain.out).at("executed").contains("tracking"));
+  const CliRun text = run_cfgen(base + " --scenes " + kScenes + " --track");
+  EXPECT_NE(text.out.find("checked as tracked"), std::string::npos) << text.out;
+  const CliRun no_scenes = run_cfgen(base + " --track");
+  EXPECT_EQ(no_scenes.exit_code, 1);
+  EXPECT_NE(no_scenes.err.find("--track: error: needs --scenes"), std::string::npos) << no_scenes.err;
+}
+
 TEST(CmdEval, BadPredictionsFileGetsLineAndPointerDiagnosticsAndNoReport) {
   Scratch dir("eval");
   const auto tuples = generate(kScenes + "/red_light.json", dir / "t.jsonl");

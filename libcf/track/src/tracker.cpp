@@ -12,6 +12,7 @@ namespace {
 /// The requested motion at one tick, with what the controller needs from the interval it lies in.
 struct RefPoint {
   Pose2 pose;
+  double cos_yaw = 1.0, sin_yaw = 0.0;  ///< of pose.yaw_rad (the curve's unit tangent: no trigonometry per tick)
   double speed_mps = 0.0;       ///< reference speed (the interval's speed profile)
   double accel_mps2 = 0.0;      ///< its derivative (feed-forward)
   double path_speed_mps = 0.0;  ///< signed speed along the reference curve (the linearisation speed)
@@ -134,7 +135,15 @@ RefPoint interval_at(const Interval& iv, double f) {
   const double n = d1.norm(), sg = iv.backward ? -1.0 : 1.0;
   RefPoint r;
   r.pose.position = p;
-  r.pose.yaw_rad = !iv.standing && n > 1e-9 ? std::atan2(sg * d1.y(), sg * d1.x()) : wrap_angle(iv.yaw0 + sigma * iv.dpsi_rad);
+  if (!iv.standing && n > 1e-9) {
+    r.pose.yaw_rad = std::atan2(sg * d1.y(), sg * d1.x());
+    r.cos_yaw = sg * d1.x() / n;
+    r.sin_yaw = sg * d1.y() / n;
+  } else {
+    r.pose.yaw_rad = wrap_angle(iv.yaw0 + sigma * iv.dpsi_rad);
+    r.cos_yaw = std::cos(r.pose.yaw_rad);
+    r.sin_yaw = std::sin(r.pose.yaw_rad);
+  }
   r.speed_mps = speed;
   r.accel_mps2 = accel;
   r.path_speed_mps = iv.standing ? 0.0 : sg * n * dsigma;
@@ -183,7 +192,8 @@ double accel_command(const BicycleState& s, const RefPoint& r, double station_er
 double steer_rate_command(const BicycleState& s, double lateral_m, double heading_rad, const RefPoint* ref,
                           const TrackerConfig& cfg, double h) {
   const double L = cfg.limits.wheelbase_m;
-  double zy = lateral_m, zpsi = heading_rad, zk = std::tan(s.steer_rad) / L;  // zero-input response
+  const double cs = std::cos(s.steer_rad), sn = std::sin(s.steer_rad);  // one sincos for tan and cos
+  double zy = lateral_m, zpsi = heading_rad, zk = sn / cs / L;  // zero-input response
   double by = 0.0, bpsi = 0.0, bk = 0.0;                                      // unit curvature-rate response
   for (int i = 0; i < cfg.lookahead_steps; ++i) {
     const double vh = ref[i].path_speed_mps * h;
@@ -193,7 +203,7 @@ double steer_rate_command(const BicycleState& s, double lateral_m, double headin
     bpsi += vh * bk;
     bk += h;
   }
-  const double c = 1.0 / (L * std::cos(s.steer_rad) * std::cos(s.steer_rad));  // d curvature / d steer
+  const double c = 1.0 / (L * cs * cs);  // d curvature / d steer
   by *= c;
   bpsi *= c;
   bk *= c;
@@ -269,7 +279,7 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerC
     const double h = static_cast<double>(out.t_us[k + 1] - out.t_us[k]) * 1e-6;
     const RefPoint& r = ref[k];
     const Eigen::Vector2d d = s.pose.position - r.pose.position;
-    const double c = std::cos(r.pose.yaw_rad), sn = std::sin(r.pose.yaw_rad);
+    const double c = r.cos_yaw, sn = r.sin_yaw;
     const double lateral = -sn * d.x() + c * d.y(), station = -(c * d.x() + sn * d.y());
     const double heading = wrap_angle(s.pose.yaw_rad - r.pose.yaw_rad);
     BicycleInput cmd;
