@@ -116,6 +116,15 @@ int run_check(const CheckOptions& o) {
     print_diagnostics(traj.diagnostics());
     return 1;
   }
+  if (traj->size() < 2) {  // one pose cannot be rolled out: no motion to check (the engine would hold it still)
+    cf::Diagnostic d;
+    d.file = o.trajectory;
+    d.field = "/t_us";
+    d.message = "cfgen check needs a trajectory of at least two samples (t0 and one after it), got " +
+                std::to_string(traj->size());
+    print_diagnostics({d});
+    return 1;
+  }
   cf::rules::CandidateIntent intent;
   if (!o.target_lane.empty()) {
     if (scene->map.find_lane(o.target_lane) == nullptr) {

@@ -106,8 +106,8 @@ TEST(CmdCheck, TrackOfADrivableMotionChangesNoVerdict) {
     EXPECT_EQ(t.at("results")[i].at("verdict"), d.at("results")[i].at("verdict")) << d.at("results")[i].at("rule");
 }
 
-// Bad input under --track: a trajectory that does not start at t0 or has a single sample is a diagnostic with the
-// file and JSON pointer (exit 1), nothing on stdout.
+// Bad input: a trajectory that does not start at t0 or has a single sample is a diagnostic with the file and JSON
+// pointer (exit 1), nothing on stdout, with or without --track.
 TEST(CmdCheck, TrackRefusesATrajectoryItCannotTrackWithItsPointer) {
   Scratch dir("check");
   const CaseFiles f = split_case(dir, "kinematics.tracking/pass.json");
@@ -124,13 +124,13 @@ TEST(CmdCheck, TrackRefusesATrajectoryItCannotTrackWithItsPointer) {
   json one = f.case_json.at("trajectory");
   for (const char* k : {"t_us", "poses", "speed_mps"}) one[k] = json::array({one[k][0]});
   write_text(f.trajectory, one.dump());
-  r = run_cfgen(check_args(f, "--track"));
-  EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("at least two valid samples"), std::string::npos) << r.err;
-  // Without --track the same single sample is simply not applicable to the tracking rule.
-  r = run_cfgen(check_args(f, "--json"));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(result_of(json::parse(r.out), "kinematics.tracking").at("verdict"), "not_applicable");
+  for (const char* mode : {"--track --json", "--json"}) {
+    r = run_cfgen(check_args(f, mode));
+    EXPECT_EQ(r.exit_code, 1) << mode;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_NE(r.err.find(f.trajectory.string() + ": /t_us: cfgen check needs a trajectory of at least two samples"),
+              std::string::npos) << r.err;
+  }
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ TEST(RuleEngine, ThrowingRuleBecomesInternalErrorAndDoesNotSinkTheBatch) {
   const SceneContext geo = SceneContext::build(c.scene, c.thresholds);
   const RuleEngine engine(reg, c.thresholds);
   const CheckReport rep = engine.check(geo, c.scene, c.trajectory, c.intent);
-  ASSERT_EQ(rep.results.size(), 13u);
+  ASSERT_EQ(rep.results.size(), builtin_rules(c.thresholds).rules().size() + 1);  // every rule, plus the thrower
   EXPECT_EQ(rep.results[0].rule, "aaa.throws");
   EXPECT_TRUE(rep.results[0].internal_error);
   EXPECT_EQ(rep.results[0].verdict, Verdict::kFail);
@@ -52,7 +52,8 @@ TEST(RuleEngine, ResultsAreInNameOrderAndDeterministic) {
   const RuleEngine engine(builtin_rules(c.thresholds), c.thresholds);
   const CheckReport a = engine.check(geo, c.scene, c.trajectory, c.intent);
   const CheckReport b = engine.check(geo, c.scene, c.trajectory, c.intent);
-  ASSERT_EQ(a.results.size(), 12u);
+  ASSERT_EQ(a.results.size(), engine.registry().rules().size());  // one result per registered rule
+  ASSERT_GE(a.results.size(), 13u);
   for (std::size_t i = 1; i < a.results.size(); ++i) EXPECT_LT(a.results[i - 1].rule, a.results[i].rule);
   EXPECT_EQ(results_json(a.results), results_json(b.results));
 }

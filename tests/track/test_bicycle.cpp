@@ -70,6 +70,14 @@ TEST(Bicycle, BrakingStopsWithoutReversing) {
   s = step(s, BicycleInput{-6.0, 0.0}, 2.7, 1.0);
   EXPECT_DOUBLE_EQ(s.speed_mps, 0.0);
   EXPECT_DOUBLE_EQ(s.pose.position.x(), 0.75);
+  EXPECT_EQ(s.accel_mps2, 0.0);  // the brakes hold it: no deceleration left to build reverse speed from
+  // Landing exactly on zero is a stop too.
+  BicycleState exact;
+  exact.speed_mps = 3.0;
+  exact.accel_mps2 = -5.0;
+  exact = step(exact, BicycleInput{-6.0, 0.0}, 2.7, 0.5);
+  EXPECT_EQ(exact.speed_mps, 0.0);
+  EXPECT_EQ(exact.accel_mps2, 0.0);
   // From a standstill a negative acceleration drives backwards.
   s = step(s, BicycleInput{-2.0, 0.0}, 2.7, 1.0);
   EXPECT_DOUBLE_EQ(s.speed_mps, -2.0);

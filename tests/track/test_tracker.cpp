@@ -201,3 +201,63 @@ TEST(Tracker, IsDeterministicAndTracksOffGridSamples) {
 
 }  // namespace
 }  // namespace cf::track
+
+namespace cf::track {
+namespace {
+
+/// A planner-style stop: 6 m/s braking to a standstill at ~2.5 s, then standing (samples of the same position).
+cf::scene::Trajectory stop_profile() {
+  const double x[9] = {0.0, 2.8926875, 5.169105246520331, 6.567735170076489, 7.116548453675321,
+                       7.169628481733412, 7.169628481733412, 7.169628481733412, 7.169628481733412};
+  const double v[9] = {6.0, 5.3625, 3.6684639870696163, 1.926055707154985, 0.40114742724035357, 0, 0, 0, 0};
+  cf::scene::Trajectory tr;
+  for (int k = 0; k < 9; ++k) tr.push_back(k * 500'000, Pose2{{x[k], 0.0}, 0.0}, v[k]);
+  return tr;
+}
+
+// A car that brakes to a stop does not reverse out of its last deceleration (the brakes hold it; before, the
+// held -3.3 m/s^2 drove it backwards at up to 0.08 m/s): its speed never goes negative, it ends (nuPlan's
+// stopping controller, a = -0.5 v, decays slowly) below 0.1 m/s, and it stays within 0.3 m of the stop.
+TEST(Tracker, AStopProfileStopsWithoutReversing) {
+  const auto r = track(stop_profile(), TrackerConfig{});
+  ASSERT_TRUE(r.ok());
+  for (const auto& s : r->states) ASSERT_GE(s.speed_mps, 0.0);
+  EXPECT_LT(r->states.back().speed_mps, 0.1);
+  EXPECT_LT(r->max_longitudinal_error_m, 0.3);
+}
+
+// Rigid-motion invariance (the labels must not depend on where a scene lies, docs/reliability.md): the same
+// requested motions rotated and moved to UTM-size coordinates track with the same errors to 1e-7 m (the
+// coordinates themselves round by ~5e-10 m at 4.3e6 m; the labels' invariance test allows 1e-6 m), the stop
+// profile (standing samples that differ only by rounding there, a reference speed that is 0 only up to rounding)
+// included: before the fixes both moved the error by up to 1.2 cm.
+TEST(Tracker, ErrorsDoNotDependOnWhereTheMotionLies) {
+  std::mt19937_64 rng(7);
+  const TrackerConfig cfg;
+  std::vector<cf::scene::Trajectory> motions{stop_profile(), straight(8.0)};
+  for (int i = 0; i < 20; ++i) motions.push_back(bicycle_motion(rng, cfg));
+  for (const auto& m : motions) {
+    const auto base = track(m, cfg);
+    ASSERT_TRUE(base.ok());
+    for (int k = 0; k < 4; ++k) {
+      const double a = uniform(rng, -3.1, 3.1), ox = uniform(rng, 4e5, 6e5), oy = uniform(rng, 4.2e6, 4.4e6);
+      cf::scene::Trajectory moved = m;
+      for (auto& p : moved.pose) {
+        const Eigen::Vector2d q = p.position;
+        p.position = Eigen::Vector2d(std::cos(a) * q.x() - std::sin(a) * q.y() + ox,
+                                     std::sin(a) * q.x() + std::cos(a) * q.y() + oy);
+        p.yaw_rad = wrap_angle(p.yaw_rad + a);
+      }
+      const auto r = track(moved, cfg);
+      ASSERT_TRUE(r.ok());
+      ASSERT_EQ(r->errors.size(), base->errors.size());
+      for (std::size_t j = 0; j < r->errors.size(); ++j) {
+        EXPECT_NEAR(r->errors[j].lateral_m, base->errors[j].lateral_m, 1e-7);
+        EXPECT_NEAR(r->errors[j].longitudinal_m, base->errors[j].longitudinal_m, 1e-7);
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace cf::track

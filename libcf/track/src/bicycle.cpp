@@ -29,7 +29,10 @@ BicycleState step(const BicycleState& s, const BicycleInput& u, double wheelbase
   const double v0 = s.speed_mps, a = u.accel_mps2;
   double arc = v0 * dt_s + 0.5 * a * dt_s * dt_s;  // signed arc length
   double v1 = v0 + a * dt_s;
-  if ((v0 > 0.0 && v1 < 0.0) || (v0 < 0.0 && v1 > 0.0)) {  // braking through zero: stopped at t = -v0 / a
+  // Braking to or through zero: stopped at t = -v0 / a, where the brakes hold the car: its acceleration is 0
+  // from then on (it does not keep decelerating into reverse; a new acceleration builds up from 0).
+  const bool stops = (v0 > 0.0 && v1 <= 0.0) || (v0 < 0.0 && v1 >= 0.0);
+  if (stops) {
     arc = -v0 * v0 / (2.0 * a);
     v1 = 0.0;
   }
@@ -41,7 +44,7 @@ BicycleState step(const BicycleState& s, const BicycleInput& u, double wheelbase
   n.pose.position = s.pose.position + chord * Eigen::Vector2d(std::cos(dir), std::sin(dir));
   n.pose.yaw_rad = wrap_angle(s.pose.yaw_rad + 2.0 * half);
   n.speed_mps = v1;
-  n.accel_mps2 = a;
+  n.accel_mps2 = stops ? 0.0 : a;
   n.steer_rad = u.steer_rad;
   return n;
 }

@@ -180,11 +180,18 @@ std::vector<RefPoint> reference_on_ticks(const cf::scene::Trajectory& tr, const 
   return ref;
 }
 
-/// Longitudinal PI with feed-forward (nuPlan's stopping controller near a standstill).
+/// Longitudinal PI with feed-forward, handing over to nuPlan's stopping controller near a standstill.
+/// nuPlan switches when both speeds are below stopping_speed; cfgen blends the two commands linearly while the
+/// larger speed magnitude m falls from 2 stopping_speed to stopping_speed (pure stopping below), so that the command
+/// is continuous: a car that tracks a stop exactly has both speeds at the switching speed together, and a switch
+/// there made the result (1 cm at the end of a stop) depend on rounding, i.e. on where the scene lies.
 double accel_command(const BicycleState& s, const RefPoint& r, double station_error_m, const TrackerConfig& cfg) {
-  if (r.speed_mps >= 0.0 && r.speed_mps <= cfg.stopping_speed_mps && std::abs(s.speed_mps) <= cfg.stopping_speed_mps)
-    return -cfg.stopping_gain_1ps * (s.speed_mps - r.speed_mps);
-  return r.accel_mps2 + cfg.speed_gain_1ps * (r.speed_mps - s.speed_mps) + cfg.station_gain_1ps2 * station_error_m;
+  const double m = std::max(std::abs(r.speed_mps), std::abs(s.speed_mps));
+  const double pi_weight = std::clamp((m - cfg.stopping_speed_mps) / cfg.stopping_speed_mps, 0.0, 1.0);
+  const double stopping = -cfg.stopping_gain_1ps * (s.speed_mps - r.speed_mps);
+  if (pi_weight == 0.0) return stopping;
+  const double pi = r.accel_mps2 + cfg.speed_gain_1ps * (r.speed_mps - s.speed_mps) + cfg.station_gain_1ps2 * station_error_m;
+  return pi_weight * pi + (1.0 - pi_weight) * stopping;
 }
 
 /// nuPlan's one-step lateral LQR: the steering rate, constant over the lookahead, minimising the weighted

@@ -21,7 +21,8 @@ namespace cf::track {
 struct BicycleState {
   Pose2 pose;              ///< rear-axle position (m) and heading (rad), world frame
   double speed_mps = 0.0;  ///< signed speed along the heading
-  double accel_mps2 = 0.0; ///< acceleration applied over the last step (input state, for the rate limit)
+  double accel_mps2 = 0.0; ///< acceleration applied over the last step (input state, for the rate limit); 0
+                           ///< when the step ended at a stop (the brakes hold the car)
   double steer_rad = 0.0;  ///< front-wheel steering angle applied over the last step (input state)
 };
 

@@ -23,7 +23,9 @@
 //  * longitudinal: a PI speed controller with acceleration feed-forward, a = a_ref + k_p (v_ref - v) + k_i e_s,
 //    the integral of the speed error being the along-track position error e_s (reference ahead > 0), critically
 //    damped at 1 rad/s (k_p = 2 1/s, k_i = 1 1/s^2); below nuPlan's stopping velocity (0.2 m/s, both the car and
-//    the reference) nuPlan's stopping controller a = -0.5 (v - v_ref) holds the car.
+//    the reference) nuPlan's stopping controller a = -0.5 (v - v_ref) holds the car, blended linearly with the PI
+//    between 0.2 and 0.4 m/s (nuPlan switches; a switch made the result depend on rounding). At a stop the
+//    brakes hold the car (bicycle.hpp): it does not reverse out of its last deceleration.
 // Inputs pass the bicycle's magnitude and rate limits before each step. The tracking error is measured at the
 // requested samples after t0: the tracked rear-axle position minus the requested one, along (longitudinal) and
 // across (lateral) the requested heading.
@@ -51,7 +53,7 @@ struct TrackerConfig {
   double r_steer_rate = 0.01;           ///< steering-rate weight (s^2/rad^2; nuPlan r_lateral = 1, see the file comment)
   double speed_gain_1ps = 2.0;          ///< k_p (critically damped at 1 rad/s with k_i)
   double station_gain_1ps2 = 1.0;       ///< k_i (along-track position error)
-  double stopping_speed_mps = 0.2;      ///< nuPlan stopping_velocity
+  double stopping_speed_mps = 0.2;      ///< nuPlan stopping_velocity (pure stopping below, PI above twice it)
   double stopping_gain_1ps = 0.5;       ///< nuPlan stopping_proportional_gain
 };
 
