@@ -175,6 +175,28 @@ bool FrenetFrame::farther_than(const Eigen::Vector2d& q, double r_m) const {
   return true;
 }
 
+double FrenetFrame::descend_distance(const Eigen::Vector2d& q, std::size_t& segment) const {
+  const std::size_t n = seg_d_.size();
+  std::size_t i = segment < n ? segment : 0;
+  double t = 0.0;
+  double d2 = segment_distance2(i, q, t);
+  // Forward first (a moving box's corners usually move on along the line); after a forward step the segment
+  // behind is farther, so the backward walk would stop at once.
+  bool moved = false;
+  for (std::size_t j = i + 1; j < n; ++j) {
+    const double e2 = segment_distance2(j, q, t);
+    if (!(e2 < d2)) break;
+    i = j, d2 = e2, moved = true;
+  }
+  for (std::size_t j = i; !moved && j-- > 0;) {
+    const double e2 = segment_distance2(j, q, t);
+    if (!(e2 < d2)) break;
+    i = j, d2 = e2;
+  }
+  segment = i;
+  return std::sqrt(d2);
+}
+
 Eigen::Vector2d FrenetFrame::point_at(double s_m, double d_m) const {
   const std::size_t i = segment_at(s_m);
   const Eigen::Vector2d dir = (line_[i + 1] - line_[i]) / (s_[i + 1] - s_[i]);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "cf/rules/scene_context.hpp"
 #include "rule_util.hpp"
@@ -63,31 +64,47 @@ std::optional<FollowerGeo> make_follower(const BoxTrack& track, std::size_t agen
     dir = Eigen::Vector2d(c, sn);
   }
   line.push_back(line.back() + kPathExtension_m * dir);
-  FollowerGeo f{agent, dyn_track, cf::geometry::FrenetFrame(line), std::move(s_log), {}, 0.0, 0.0, {}, {}};
+  FollowerGeo f{agent, dyn_track, cf::geometry::FrenetFrame(line), std::move(s_log), {}, 0.0, 0.0, {}, {}, {}, {}, {}, {}};
   f.v_log.reserve(boxes.size());
   for (const auto& v : track.velocity_mps) f.v_log.push_back(v.norm());
   f.half_length_m = boxes.front().half_length_m;
   f.half_width_m = boxes.front().half_width_m;
   f.box_min = f.box_max = line.front();
   for (const auto& p : line) add_point(f, p, f.half_width_m);
+  const Polyline2& pl = f.path.polyline();  // == line (distinct vertices)
+  f.prefix_lo.resize(pl.size());
+  f.prefix_hi.resize(pl.size());
+  for (std::size_t j = 0; j < pl.size(); ++j) {
+    f.prefix_lo[j] = j == 0 ? pl[0] : f.prefix_lo[j - 1].cwiseMin(pl[j]);
+    f.prefix_hi[j] = j == 0 ? pl[0] : f.prefix_hi[j - 1].cwiseMax(pl[j]);
+  }
+  // Segment headings as heading_at() computes them, unwrapped along the path; then suffix minima / maxima.
+  const std::size_t ns = f.path.segments();
+  std::vector<double> u(ns);
+  for (std::size_t i = 0; i < ns; ++i) {
+    const Eigen::Vector2d d = pl[i + 1] - pl[i];
+    const double h = std::atan2(d.y(), d.x());
+    u[i] = i == 0 ? h : u[i - 1] + wrap_angle(h - std::atan2((pl[i] - pl[i - 1]).y(), (pl[i] - pl[i - 1]).x()));
+  }
+  f.suffix_heading_lo.resize(ns);
+  f.suffix_heading_hi.resize(ns);
+  for (std::size_t i = ns; i-- > 0;) {
+    f.suffix_heading_lo[i] = i + 1 < ns ? std::min(u[i], f.suffix_heading_lo[i + 1]) : u[i];
+    f.suffix_heading_hi[i] = i + 1 < ns ? std::max(u[i], f.suffix_heading_hi[i + 1]) : u[i];
+  }
   return f;
 }
-
-/// Where the ego box stands relative to a follower at arc length s_f: whether it is in the corridor ahead of
-/// the follower, the bumper-to-bumper gap along the path and the ego's speed along the path.
-struct Lead {
-  bool ahead = false;
-  double gap_m = 0.0;
-  double speed_mps = 0.0;
-};
 
 /// The path segments of the ego corners' last projections (a start for the next state's, see FrenetFrame).
 using CornerSegments = std::array<std::size_t, 4>;
 constexpr CornerSegments kNoSegments{cf::geometry::FrenetFrame::kNoSegment, cf::geometry::FrenetFrame::kNoSegment,
                                      cf::geometry::FrenetFrame::kNoSegment, cf::geometry::FrenetFrame::kNoSegment};
 
-Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f, CornerSegments& seg) {
-  Lead l;
+}  // namespace
+
+FollowerLead follower_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f,
+                           CornerSegments& seg) {
+  FollowerLead l;
   // The corners lie within hl + hw (>= the half diagonal) of the centre: a box that far outside the corridor's
   // bounding box has its corner box outside it too (the test below), so skip computing the corners.
   const double reach = ego.half_length_m + ego.half_width_m + 1e-9;
@@ -125,6 +142,61 @@ Lead ego_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, do
   return l;
 }
 
+std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const OrientedBox& ego, double ego_speed,
+                                                double s_f, CornerSegments& seg) {
+  // Far above the rounding of every quantity compared (coordinates of 1e4 m: 1e-12 m), far below a gap that matters.
+  constexpr double kSlack = 1e-6;
+  const Polyline2& line = f.path.polyline();
+  // The path up to arc length s_f (segment j holds s_f, s_f >= 0) lies in the backward ray of segment 0 and the box
+  // of vertices 0..j+1.
+  const std::size_t j = f.path.segment_at(s_f);
+  const Eigen::Vector2d& lo = f.prefix_lo[j + 1];
+  const Eigen::Vector2d& hi = f.prefix_hi[j + 1];
+  const Eigen::Vector2d o = line[0], d0 = line[1] - line[0];
+  const double d0n2 = d0.squaredNorm();
+  // P(s_f) as point_at computes it (on segment j), up to rounding.
+  const double sj = f.path.vertex_s(j);
+  const Eigen::Vector2d pf = line[j] + ((s_f - sj) / (f.path.vertex_s(j + 1) - sj)) * (line[j + 1] - line[j]);
+  double chord = detail::kInf;
+  const auto [c, sn] = cf::geometry::cos_sin(ego.yaw_rad);
+  const Eigen::Vector2d ex = ego.half_length_m * Eigen::Vector2d(c, sn), ey = ego.half_width_m * Eigen::Vector2d(-sn, c);
+  const std::array<Eigen::Vector2d, 4> corners{ego.center + ex + ey, ego.center - ex + ey, ego.center - ex - ey,
+                                               ego.center + ex - ey};  // ego.corners() up to rounding
+  for (std::size_t i = 0; i < 4; ++i) {
+    const Eigen::Vector2d& q = corners[i];
+    if (seg[i] == cf::geometry::FrenetFrame::kNoSegment) seg[i] = j;
+    // rho >= the distance d_q from q to its projection P(s_q).
+    const double rho = f.path.descend_distance(q, seg[i]);
+    // Every point of the path up to s_f is farther from q than rho: the projection lies beyond s_f (s_q > s_f).
+    const double bx = std::max({0.0, lo.x() - q.x(), q.x() - hi.x()});
+    const double by = std::max({0.0, lo.y() - q.y(), q.y() - hi.y()});
+    double prefix = std::sqrt(bx * bx + by * by);
+    const double t = (q - o).dot(d0);
+    if (t < 0.0) prefix = std::min(prefix, (q - (o + (t / d0n2) * d0)).norm());
+    if (!(prefix > rho + kSlack)) return std::nullopt;
+    // Then s_q - s_f >= |P(s_q) - P(s_f)| (arc length >= chord) >= |q - P(s_f)| - d_q.
+    chord = std::min(chord, (q - pf).norm() - rho);
+  }
+  // Every corner at least this far beyond s_f along the path (so the mid arc length follower_lead takes the
+  // heading at lies in segment j or later).
+  if (!(chord > kSlack)) return std::nullopt;
+  FollowerLead b;
+  b.ahead = true;
+  b.gap_m = chord - kSlack - f.half_length_m;
+  // speed = ego_speed cos(yaw - h), h a heading of segment j or later: |wrap(yaw - h)| <= delta below.
+  if (ego_speed >= 0.0) {
+    const double mid = 0.5 * (f.suffix_heading_lo[j] + f.suffix_heading_hi[j]);
+    const double half = 0.5 * (f.suffix_heading_hi[j] - f.suffix_heading_lo[j]);
+    const double delta = std::abs(wrap_angle(ego.yaw_rad - mid)) + half + 1e-9;
+    b.speed_mps = delta < std::numbers::pi ? ego_speed * (std::cos(delta) - 1e-9) : -ego_speed;
+  } else {
+    b.speed_mps = ego_speed;  // cos <= 1
+  }
+  return b;
+}
+
+namespace {
+
 /// Logged heading at arc length s (interpolated between the dense states around s).
 double logged_yaw_at(const FollowerGeo& f, const BoxTrack& log, double s) {
   const auto& sl = f.s_log;
@@ -136,6 +208,21 @@ double logged_yaw_at(const FollowerGeo& f, const BoxTrack& log, double s) {
   return y0 + u * wrap_angle(log.boxes[j + 1].yaw_rad - y0);
 }
 
+/// Whether the IDM step from (s, v) at state k, taken with the lower bounds `b` of the leader's gap and speed,
+/// lands on the log at k + 1 at (at least) its logged speed. IDM's acceleration, computed in floating point, is
+/// non-decreasing in the gap and the leader's speed (every operation is monotone in them for v >= 0), and the
+/// free-road acceleration is above every one behind a leader; the step's speed and arc length are non-decreasing
+/// in the acceleration. So the exact step lands on the log as well, with speed min(vn, v_log) = v_log: the same
+/// s[k + 1] and v[k + 1], no deviation and no braking to record, whether or not the ego is in fact ahead.
+bool keeps_log(const FollowerGeo& f, const ReactiveConfig& idm, double v0, double dt, std::size_t k, double s, double v,
+               const std::optional<FollowerLead>& b) {
+  if (!b) return false;
+  const double a = idm_accel(v, v0, b->gap_m, b->speed_mps, idm);
+  const double vn = std::max(0.0, v + a * dt);
+  const double sn = s + 0.5 * (v + vn) * dt;
+  return sn >= f.s_log[k + 1] - kOnLog_m && vn >= f.v_log[k + 1];
+}
+
 /// Runs one follower; nullopt when its motion stays exactly as logged.
 std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& log, const cf::geometry::Rollout& ego,
                                           const Thresholds& t, std::size_t agent) {
@@ -145,8 +232,11 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   // Trigger: the first state at which the ego is in the corridor ahead of the logged follower.
   std::size_t k0 = n;
   CornerSegments seg = kNoSegments;
-  for (std::size_t k = 0; k < n && k0 == n; ++k)
-    if (ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, f.s_log[k], seg).ahead) k0 = k;
+  FollowerLead lead_k0;  // the exact test at k0 (the balance headway and the first IDM step reuse it)
+  for (std::size_t k = 0; k < n && k0 == n; ++k) {
+    lead_k0 = follower_lead(f, ego.states[k].box, ego.states[k].speed_mps, f.s_log[k], seg);
+    if (lead_k0.ahead) k0 = k;
+  }
   if (k0 + 1 >= n) return std::nullopt;
   // Desired speed: kDesiredSpeedFactor times the fastest the log is still going to drive (at least 1 m/s), so
   // that IDM's free-road term never holds the follower back by itself (at v = v0 IDM brakes behind any leader);
@@ -164,7 +254,7 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   if (k0 == 0 && v[0] > 0.1) {
     // Headway that puts the logged state in IDM balance at t0 (s* = gap sqrt(free term), acceleration 0), when
     // that is shorter than T.
-    const Lead l0 = ego_lead(f, ego.states[0].box, ego.states[0].speed_mps, s[0], seg);
+    const FollowerLead& l0 = lead_k0;  // k0 = 0, s[0] = s_log[0]
     const double free0 = 1.0 - std::pow(v[0] / desired(0), rc.idm_exponent);
     const double closing = v[0] * (v[0] - l0.speed_mps) / (2.0 * std::sqrt(rc.idm_accel_mps2 * rc.idm_decel_mps2));
     const double t_bal = (std::max(l0.gap_m, rc.idm_min_gap_m) * std::sqrt(std::max(0.0, free0)) - rc.idm_min_gap_m - closing) / v[0];
@@ -175,8 +265,14 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   out.react_from_us = ego.states[k0].t_us;
   bool deviates = false;
   for (std::size_t k = k0; k + 1 < n; ++k) {
-    const Lead l = ego_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg);
     const double v0 = desired(k);
+    if (k > k0 && keeps_log(f, idm, v0, dt, k, s[k], v[k],
+                            follower_lead_bound(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg))) {
+      s[k + 1] = f.s_log[k + 1];  // what the exact step gives (see keeps_log)
+      v[k + 1] = f.v_log[k + 1];
+      continue;
+    }
+    const FollowerLead l = k == k0 ? lead_k0 : follower_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg);
     const double a = l.ahead ? idm_accel(v[k], v0, l.gap_m, l.speed_mps, idm) : idm_accel(v[k], v0, detail::kInf, 0.0, idm);
     double vn = std::max(0.0, v[k] + a * dt);
     double sn = s[k] + 0.5 * (v[k] + vn) * dt;

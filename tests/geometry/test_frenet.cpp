@@ -157,5 +157,40 @@ TEST(FrenetProperty, IndexedProjectionEqualsThePlainScan) {
   EXPECT_GT(ties, 50);  // the tie-breaking (first segment) is exercised
 }
 
+// Property: descend_distance is an upper bound of the nearest distance |project(q).d_m| (it is the distance to
+// one segment, brute-force measured here), from any start segment; the segment it returns is a local minimum
+// along the line, and for a point near the line with the nearest segment as start it is exact.
+TEST(FrenetProperty, DescendDistanceIsAnUpperBoundOfTheProjection) {
+  test::Rng rng(0x5eed0603);
+  int exact = 0;
+  for (int c = 0; c < 200; ++c) {
+    const Polyline2 line = random_line(rng, 2 + static_cast<int>(rng.uniform(0, 120)), c % 2 == 0);
+    const FrenetFrame f(line);
+    const std::size_t nseg = line.size() - 1;
+    for (int k = 0; k < 40; ++k) {
+      Eigen::Vector2d q(rng.uniform(-120, 120), rng.uniform(-120, 120));
+      if (k % 2 == 0) q = line[static_cast<std::size_t>(rng.uniform(0, static_cast<double>(line.size())))] +
+                          Eigen::Vector2d(rng.uniform(-3, 3), rng.uniform(-3, 3));
+      const double want = std::abs(brute_project(line, q).d_m);
+      for (std::size_t start : {FrenetFrame::kNoSegment, std::size_t{0}, nseg - 1,
+                                static_cast<std::size_t>(rng.uniform(0, static_cast<double>(nseg))), nseg + 3}) {
+        std::size_t seg = start;
+        const double got = f.descend_distance(q, seg);
+        ASSERT_LT(seg, nseg);
+        ASSERT_GE(got, want) << "line " << c << " q " << test::repr(q) << " from " << start;
+        std::size_t again = seg;  // a local minimum: descending from it stays there with the same value
+        ASSERT_EQ(f.descend_distance(q, again), got);
+        ASSERT_EQ(again, seg);
+      }
+      std::size_t nearest = FrenetFrame::kNoSegment;
+      f.project(q, nearest);
+      const double from_nearest = f.descend_distance(q, nearest);
+      ASSERT_NEAR(from_nearest, want, 1e-9 * (1.0 + want));
+      exact += from_nearest == want ? 1 : 0;
+    }
+  }
+  EXPECT_GT(exact, 4000);  // most of the 8,000 queries: the same value bit for bit
+}
+
 }  // namespace
 }  // namespace cf::geometry

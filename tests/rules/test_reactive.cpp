@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "cf/rules/engine.hpp"
@@ -122,6 +123,80 @@ TEST(Reactive, FollowerReactsAndIsNeverAheadOfItsLog) {
     EXPECT_GE(rt.max_braking_mps2, 0.0);
   }
   EXPECT_GT(reacted, 100);  // most draws make the follower brake
+}
+
+// Property: follower_lead_bound is below the exact test wherever the ego is ahead (gap and leader speed), and the
+// IDM acceleration taken with it is below the exact step's (free road where the ego is not ahead), for followers
+// on straight, curving and wandering logged paths and ego boxes all around them (any position, heading, speed,
+// the follower anywhere on its log, stale corner hints). And it is not vacuous: for an ego ahead in the lane it
+// holds most of the time, within about the rear corners' lateral offset of the exact gap.
+TEST(ReactiveProperty, LeadBoundIsBelowTheExactLead) {
+  std::mt19937 rng(0x5eed1407);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  auto uni = [&](double lo, double hi) { return lo + (hi - lo) * u01(rng); };
+  const ReactiveConfig idm;
+  int shown = 0, ahead_cases = 0, ahead_shown = 0;
+  double slack_sum = 0.0;
+  for (int c = 0; c < 60; ++c) {
+    Scene s = road(10.0);
+    // The follower's log: from behind the ego, heading +x, turning at a random (piecewise constant) rate.
+    Agent a;
+    a.id = "f";
+    a.cls = AgentClass::kVehicle;
+    Eigen::Vector2d p(uni(-40.0, -8.0), uni(-1.0, 1.0));
+    double yaw = uni(-0.2, 0.2), rate = 0.0;
+    const double v = uni(0.0, 18.0), wander = c % 3 == 0 ? 0.0 : c % 3 == 1 ? 0.15 : 0.6;
+    for (std::int64_t t = 0; t <= 4'000'000; t += 100'000) {
+      a.trajectory.push_back(t, Pose2{p, yaw}, v);
+      if (t % 500'000 == 0) rate = uni(-wander, wander);
+      yaw += rate * 0.1;
+      p += v * 0.1 * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    }
+    s.agents.push_back(a);
+    const SceneContext geo = SceneContext::build(s, Thresholds{});
+    if (geo.followers().empty()) continue;
+    const FollowerGeo& f = geo.followers().front();
+    const auto& line = f.path.polyline();
+    for (int k = 0; k < 400; ++k) {
+      // An ego box near a random point of the path (or anywhere around it), the follower at a random log state.
+      const double s_box = uni(-10.0, f.path.length_m() - 140.0);
+      cf::geometry::OrientedBox e;
+      const double h = f.path.heading_at(std::max(0.0, s_box));
+      e.center = f.path.point_at(s_box, uni(-4.0, 4.0));
+      if (k % 5 == 0) e.center = line[0] + Eigen::Vector2d(uni(-60.0, 80.0), uni(-60.0, 60.0));
+      e.yaw_rad = cf::wrap_angle(h + (k % 4 == 0 ? uni(-3.14, 3.14) : uni(-0.4, 0.4)));
+      e.half_length_m = uni(1.0, 3.0);
+      e.half_width_m = uni(0.5, 1.3);
+      const double ego_v = uni(-3.0, 20.0);
+      const double s_f = f.s_log[static_cast<std::size_t>(uni(0.0, static_cast<double>(f.s_log.size())))];
+      std::array<std::size_t, 4> exact_seg{}, bound_seg{};
+      for (auto& x : exact_seg) x = cf::geometry::FrenetFrame::kNoSegment;
+      for (auto& x : bound_seg)
+        x = k % 2 == 0 ? cf::geometry::FrenetFrame::kNoSegment : static_cast<std::size_t>(uni(0.0, static_cast<double>(line.size())));
+      const FollowerLead l = follower_lead(f, e, ego_v, s_f, exact_seg);
+      const auto b = follower_lead_bound(f, e, ego_v, s_f, bound_seg);
+      const bool in_lane = std::abs(wrap_angle(e.yaw_rad - h)) < 0.4 && s_box > s_f + 8.0;
+      if (l.ahead && in_lane) ++ahead_cases;
+      if (!b) continue;
+      ++shown;
+      const std::string where = "case " + std::to_string(c) + " draw " + std::to_string(k);
+      if (l.ahead) {
+        ASSERT_GE(l.gap_m, b->gap_m) << where;
+        ASSERT_GE(l.speed_mps, b->speed_mps) << where;
+        if (in_lane) ++ahead_shown, slack_sum += l.gap_m - b->gap_m;
+      }
+      for (const double vf : {0.0, 0.5 * v, v, uni(0.0, 25.0)}) {
+        const double v0 = std::max(1.0, 1.3 * uni(vf, 25.0));
+        const double exact = l.ahead ? idm_accel(vf, v0, l.gap_m, l.speed_mps, idm)
+                                     : idm_accel(vf, v0, std::numeric_limits<double>::infinity(), 0.0, idm);
+        ASSERT_LE(idm_accel(vf, v0, b->gap_m, b->speed_mps, idm), exact) << where;
+      }
+    }
+  }
+  EXPECT_GT(shown, 3000);
+  EXPECT_GT(ahead_shown, ahead_cases * 3 / 4) << ahead_shown << " of " << ahead_cases;
+  EXPECT_LT(slack_sum / std::max(1, ahead_shown), 2.5);  // about the rear corners' lateral offset (0-5 m here)
+  std::printf("lead bound: %d shown, %d of %d in-lane ahead cases, mean gap slack %.2f m\n", shown, ahead_shown, ahead_cases, slack_sum / std::max(1, ahead_shown));
 }
 
 TEST(Reactive, NothingReactsWhenTheEgoDrivesAway) {

@@ -43,9 +43,19 @@ class FrenetFrame {
   }
   /// Signed curvature (1/m) estimated at arc length s from neighbouring segments' headings.
   double curvature_at(double s_m) const;
+  /// Number of segments (vertices - 1); segment i runs from polyline()[i] to polyline()[i + 1].
+  std::size_t segments() const { return seg_d_.size(); }
+  /// The segment holding arc length s (the one point_at and heading_at use): i with s in [s_i, s_i+1), the end
+  /// segments beyond the ends. Non-decreasing in s.
+  std::size_t segment_at(double s_m) const;
+  /// Arc length of vertex i.
+  double vertex_s(std::size_t i) const { return s_[i]; }
+  /// An upper bound of |project(q).d_m| without the global search: the distance from q to a segment reached from
+  /// `segment` (in: any index or kNoSegment; out: that segment) by walking to a nearer neighbour while there is
+  /// one (the end segments extended, as project() measures them).
+  double descend_distance(const Eigen::Vector2d& q, std::size_t& segment) const;
 
  private:
-  std::size_t segment_at(double s_m) const;
   /// Squared distance from q to segment i (the end segments extended) and its parameter t.
   double segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const;
   /// Nearest segment over [i0, i1): lowers (best, bi, bt) where a segment is nearer, or as near with a lower

@@ -15,6 +15,7 @@
 // strongest ego-induced braking is what safety.follower_braking checks. With `reactive.enabled = 0` nothing is
 // simulated (pure log replay). See docs/rules.md.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -39,7 +40,31 @@ struct FollowerGeo {
   double half_length_m = 0.0, half_width_m = 0.0;
   /// Bounding box of the corridor (the path widened by the half width), for a cheap first test.
   Eigen::Vector2d box_min{0.0, 0.0}, box_max{0.0, 0.0};
+  /// Per path vertex j: the bounding box of vertices 0..j (the path up to there, for follower_lead_bound).
+  std::vector<Eigen::Vector2d> prefix_lo, prefix_hi;
+  /// Per path segment j: the range of the segment headings from j to the end, unwrapped along the path (rad).
+  std::vector<double> suffix_heading_lo, suffix_heading_hi;
 };
+
+/// Where an ego box stands relative to a follower at arc length s_f of its path: whether it is in the corridor
+/// ahead of the follower, the bumper-to-bumper gap along the path and the ego's speed along the path (the
+/// leader IDM reacts to).
+struct FollowerLead {
+  bool ahead = false;
+  double gap_m = 0.0;
+  double speed_mps = 0.0;
+};
+/// The exact test (four corner projections onto the follower's path). `segments`: the corners' path segments,
+/// hints passed on from state to state (the result does not depend on them).
+FollowerLead follower_lead(const FollowerGeo& f, const cf::geometry::OrientedBox& ego, double ego_speed_mps,
+                           double s_f, std::array<std::size_t, 4>& segments);
+/// Cheap lower bounds of follower_lead's gap_m and speed_mps, valid whether or not the ego is ahead; nullopt
+/// where they cannot be shown (then only the exact test decides). IDM's acceleration is non-decreasing in both
+/// (and the free-road one is above any), so an IDM step taken with them that keeps the follower on its log
+/// keeps it there with the exact values too (simulate_followers skips the exact test for such steps).
+std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const cf::geometry::OrientedBox& ego,
+                                                double ego_speed_mps, double s_f,
+                                                std::array<std::size_t, 4>& segments);
 
 /// Followers of a scene (empty when `t.reactive.enabled == 0`). `tracks` are the dense tracks of `agents`.
 std::vector<FollowerGeo> find_followers(const SceneContext& geo, const cf::geometry::OrientedBox& ego_box_t0,
