@@ -115,6 +115,34 @@ double IntervalPair::dual_hull_bound(double h, const RelativeState& r0, const Re
   return d - agent_corner_sag(h, r0, r1);
 }
 
+namespace {
+/// Distance from the rectangle [-hl, hl] x [-hw, hw] to the nearest of the 8 points (>= its distance to their hull).
+double rect_nearest_point_distance(const std::array<Eigen::Vector2d, 4>& p0, const std::array<Eigen::Vector2d, 4>& p1,
+                                   double hl, double hw) {
+  double m2 = std::numeric_limits<double>::infinity();
+  for (const auto* q : {&p0, &p1})
+    for (const auto& p : *q) {
+      const double dx = std::max(std::abs(p.x()) - hl, 0.0), dy = std::max(std::abs(p.y()) - hw, 0.0);
+      m2 = std::min(m2, dx * dx + dy * dy);
+    }
+  return std::sqrt(m2);
+}
+}  // namespace
+
+double IntervalPair::hull_bound_ceiling(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_ego_) return -std::numeric_limits<double>::infinity();
+  return rect_nearest_point_distance(r0.ego_corners, r1.ego_corners, std::max(r0.agent_hl, r1.agent_hl),
+                                     std::max(r0.agent_hw, r1.agent_hw)) -
+         ego_corner_sag(h, r0, r1);
+}
+
+double IntervalPair::dual_hull_bound_ceiling(double h, const RelativeState& r0, const RelativeState& r1) const {
+  if (!rigid_agent_) return -std::numeric_limits<double>::infinity();
+  return rect_nearest_point_distance(r0.agent_corners, r1.agent_corners, std::max(r0.ego_hl, r1.ego_hl),
+                                     std::max(r0.ego_hw, r1.ego_hw)) -
+         agent_corner_sag(h, r0, r1);
+}
+
 double IntervalPair::ego_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const {
   // The ego corners in the agent frame: that frame turns at turn_agent_, the ego in it at turn_relative_.
   return corner_sag(h, std::max(r0.center_distance, r1.center_distance), turn_agent_, rel_motion_, turn_relative_,
@@ -245,12 +273,18 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     if (0.5 * (nd.d0 + nd.d1 - p.lipschitz() * w) >= limit || w < kMinWidth) continue;
     // The axis bound is below the hull bound: clearing the limit by more than rounding, it drops exactly the
     // nodes the hull bound would drop, without the hull.
-    if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m || p.hull_bound(w, nd.r0, nd.r1) >= limit) continue;
+    // The hull bound's ceiling below the limit by more than rounding: the hull bound is below it too (the same
+    // decision without the hull).
+    if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
+        (!(p.hull_bound_ceiling(w, nd.r0, nd.r1) < limit - kExactPrune_m) && p.hull_bound(w, nd.r0, nd.r1) >= limit))
+      continue;
     // The dual bounds drop only a node that cannot hold a value below the target (not merely one within the
     // accuracy of it): searching such a node never lowers best (nor the target), so the search visits the
     // same values in the same order as without these bounds and returns the same best and best_f, bit for bit.
+    // (A ceiling below the target: the dual hull bound is below target + kExactPrune_m, no need to compute it.)
     if (p.dual_axis_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m ||
-        p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m)
+        (!(p.dual_hull_bound_ceiling(w, nd.r0, nd.r1) < target) &&
+         p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m))
       continue;
     const double fm = 0.5 * (nd.f0 + nd.f1);
     RelativeState rm;

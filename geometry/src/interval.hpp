@@ -54,6 +54,12 @@ class IntervalPair {
   double ego_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const;
   double agent_corner_sag(double h, const RelativeState& r0, const RelativeState& r1) const;
 
+  /// Upper bounds of hull_bound() and dual_hull_bound() (the distance to the nearest of the 8 hull points instead of
+  /// the hull, the same sag term): where one is below the value a bound is compared with (by more than rounding),
+  /// that bound cannot reach it and need not be computed.
+  double hull_bound_ceiling(double h, const RelativeState& r0, const RelativeState& r1) const;
+  double dual_hull_bound_ceiling(double h, const RelativeState& r0, const RelativeState& r1) const;
+
   /// Cheaper, weaker forms of hull_bound() and dual_hull_bound() (never above them): instead of the hull's
   /// distance, its largest gap along the rectangle's axes and both end footprints' edge normals, with the same
   /// second-derivative term.

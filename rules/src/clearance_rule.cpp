@@ -44,6 +44,7 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
   std::vector<double> lower(n, detail::kInf);
   std::size_t best = n;
   auto agent_of = [&](std::size_t i) { return dynamic ? geo.dynamic_agent(i) : geo.static_agent(i); };
+  std::vector<double> gaps;  // per window: gap2, computed once
   for (std::size_t i = 0; i < n; ++i) {
     if (excluded[agent_of(i)]) continue;
     const auto& w = geo.agent_window_aabbs(agent_of(i));
@@ -59,19 +60,16 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
     };
     double li = lower[i];
     if (nw > 0) {
+      gaps.resize(nw);
       std::size_t jm = 0;
-      double g_min = gap2(0);
-      for (std::size_t j = 1; j < nw; ++j) {
-        const double g = gap2(j);
-        if (g < g_min) {
-          g_min = g;
-          jm = j;
-        }
+      for (std::size_t j = 0; j < nw; ++j) {
+        gaps[j] = gap2(j);
+        if (gaps[j] < gaps[jm]) jm = j;
       }
       li = std::min(li, ego_windows[jm].distance(w[jm]));
       double skip2 = li * li * (1.0 + 1e-10);
       for (std::size_t j = 0; j < nw; ++j) {
-        if (j == jm || gap2(j) > skip2) continue;
+        if (j == jm || gaps[j] > skip2) continue;
         const double d = ego_windows[j].distance(w[j]);
         if (d < li) {
           li = d;
