@@ -182,7 +182,7 @@ BoxTrack turning_track(test::Rng& rng, int n) {
 // axis forms never exceed them.
 TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
   test::Rng rng(0x5eed0207);
-  int tight = 0, axis_tight = 0;
+  int tight = 0, axis_tight = 0, ceiling_tight = 0;
   for (int c = 0; c < 3000; ++c) {
     const bool turn = c % 4 != 0;
     const double ye = rng.uniform(-3.1, 3.1), ya = rng.uniform(-3.1, 3.1);
@@ -213,6 +213,12 @@ TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
     EXPECT_LE(p.axis_bound(h, r0, r1), bound + 1e-12);
     EXPECT_LE(p.dual_axis_bound(h, r0, r1), dual + 1e-12);
     axis_tight += p.axis_bound(h, r0, r1) > bound - 1e-9 && bound > 0.0 ? 1 : 0;
+    // The ceilings never fall below the hull forms (so a ceiling below a limit shows the bound is below it), and
+    // equal them where a hull vertex is the feature nearest the rectangle.
+    const double ceil = p.hull_bound_ceiling(h, r0, r1), dual_ceil = p.dual_hull_bound_ceiling(h, r0, r1);
+    EXPECT_GE(ceil, bound - 1e-12);
+    EXPECT_GE(dual_ceil, dual - 1e-12);
+    ceiling_tight += std::isfinite(bound) && ceil < bound + 1e-9 ? 1 : 0;
     if (!turn) {
       ASSERT_TRUE(p.is_translation());
       EXPECT_NEAR(bound, p.translation_min(), 1e-9);
@@ -222,6 +228,7 @@ TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
   }
   EXPECT_GT(tight, 500);
   EXPECT_GT(axis_tight, 100);  // and often equal to them (the closest feature faces a rectangle side)
+  EXPECT_GT(ceiling_tight, 300);
 }
 
 // The case the dual bound is for: an agent corner facing the edge of a turning ego. The ego (4 m x 2 m) turns
