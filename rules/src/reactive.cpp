@@ -264,13 +264,20 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   out.agent = agent;
   out.react_from_us = ego.states[k0].t_us;
   bool deviates = false;
+  // The bounds are tried on the log only, and after a step they did not decide, only every 4th step (a follower
+  // that brakes or drives in IDM balance stays undecided for a while): this only saves work, as either way the
+  // step's result is the exact one.
+  std::size_t retry = k0 + 1;
   for (std::size_t k = k0; k + 1 < n; ++k) {
     const double v0 = desired(k);
-    if (k > k0 && keeps_log(f, idm, v0, dt, k, s[k], v[k],
-                            follower_lead_bound(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg))) {
-      s[k + 1] = f.s_log[k + 1];  // what the exact step gives (see keeps_log)
-      v[k + 1] = f.v_log[k + 1];
-      continue;
+    if (k >= retry && s[k] == f.s_log[k] && v[k] == f.v_log[k]) {
+      if (keeps_log(f, idm, v0, dt, k, s[k], v[k],
+                    follower_lead_bound(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg))) {
+        s[k + 1] = f.s_log[k + 1];  // what the exact step gives (see keeps_log)
+        v[k + 1] = f.v_log[k + 1];
+        continue;
+      }
+      retry = k + 4;
     }
     const FollowerLead l = k == k0 ? lead_k0 : follower_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg);
     const double a = l.ahead ? idm_accel(v[k], v0, l.gap_m, l.speed_mps, idm) : idm_accel(v[k], v0, detail::kInf, 0.0, idm);
