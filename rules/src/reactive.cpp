@@ -162,20 +162,26 @@ std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const Orie
   const Eigen::Vector2d ex = ego.half_length_m * Eigen::Vector2d(c, sn), ey = ego.half_width_m * Eigen::Vector2d(-sn, c);
   const std::array<Eigen::Vector2d, 4> corners{ego.center + ex + ey, ego.center - ex + ey, ego.center - ex - ey,
                                                ego.center + ex - ey};  // ego.corners() up to rounding
+  // rho >= the distance d_q from q to its projection P(s_q): for the rear corners (1, 2) the distance to a
+  // segment, for the front ones that plus the box length (each is 2 hl from a rear corner; |d| is 1-Lipschitz).
+  std::array<double, 4> rho{};
+  for (const std::size_t i : {std::size_t{1}, std::size_t{2}}) {
+    if (seg[i] == cf::geometry::FrenetFrame::kNoSegment) seg[i] = j;
+    rho[i] = f.path.descend_distance(corners[i], seg[i]);
+  }
+  rho[0] = rho[1] + 2.0 * ego.half_length_m + kSlack;
+  rho[3] = rho[2] + 2.0 * ego.half_length_m + kSlack;
   for (std::size_t i = 0; i < 4; ++i) {
     const Eigen::Vector2d& q = corners[i];
-    if (seg[i] == cf::geometry::FrenetFrame::kNoSegment) seg[i] = j;
-    // rho >= the distance d_q from q to its projection P(s_q).
-    const double rho = f.path.descend_distance(q, seg[i]);
     // Every point of the path up to s_f is farther from q than rho: the projection lies beyond s_f (s_q > s_f).
     const double bx = std::max({0.0, lo.x() - q.x(), q.x() - hi.x()});
     const double by = std::max({0.0, lo.y() - q.y(), q.y() - hi.y()});
     double prefix = std::sqrt(bx * bx + by * by);
     const double t = (q - o).dot(d0);
     if (t < 0.0) prefix = std::min(prefix, (q - (o + (t / d0n2) * d0)).norm());
-    if (!(prefix > rho + kSlack)) return std::nullopt;
+    if (!(prefix > rho[i] + kSlack)) return std::nullopt;
     // Then s_q - s_f >= |P(s_q) - P(s_f)| (arc length >= chord) >= |q - P(s_f)| - d_q.
-    chord = std::min(chord, (q - pf).norm() - rho);
+    chord = std::min(chord, (q - pf).norm() - rho[i]);
   }
   // Every corner at least this far beyond s_f along the path (so the mid arc length follower_lead takes the
   // heading at lies in segment j or later).
