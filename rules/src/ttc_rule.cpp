@@ -78,6 +78,12 @@ class TtcRule final : public Rule {
     double best = detail::kInf;
     int best_agent = -1;
     std::optional<std::int64_t> first;
+    // Each agent's track for this candidate (its reactive one where it has one), looked up once.
+    std::vector<const cf::geometry::BoxTrack*> tracks(geo.agents().size());
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(i) : nullptr;
+      tracks[i] = rt ? &rt->track : &geo.agent_track(i);
+    }
     for (const auto& s : states) {
       if (s.t_us % geo.sample_us() != 0) continue;
       if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
@@ -88,13 +94,20 @@ class TtcRule final : public Rule {
       const double re = std::hypot(e.half_length_m, e.half_width_m);
       const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
       for (std::size_t i = 0; i < geo.agents().size(); ++i) {
-        const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(i) : nullptr;
-        const auto& track = rt ? rt->track : geo.agent_track(i);
+        const auto& track = *tracks[i];
         const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
         const Eigen::Vector2d vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
         const Eigen::Vector2d rel = b.center - e.center;
-        // Cheap broad phase first (both tests only skip the agent, so their order does not matter).
+        // Cheap broad phase first (the tests only skip the agent, so their order does not matter). The relative
+        // centre moves along the segment rel + [0, horizon] (vb - ve): where the segment's bounding box misses the
+        // square of half side re + rb by more than any rounding, so does the segment the disk, and the closest
+        // approach exceeds re + rb (the test after it would skip the agent too).
         const double rb = radius_of(i, b);
+        const Eigen::Vector2d end = rel + tc.projection_horizon_s * (vb - ve);
+        const double reach = (re + rb) * (1.0 + 1e-9) + 1e-9;
+        if (std::min(rel.x(), end.x()) > reach || std::max(rel.x(), end.x()) < -reach ||
+            std::min(rel.y(), end.y()) > reach || std::max(rel.y(), end.y()) < -reach)
+          continue;
         if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) continue;
         if (rel.dot(ex) < 0) {  // behind the ego: skip when in the ego's own lane
           bool in_own = false;

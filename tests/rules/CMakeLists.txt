@@ -5,6 +5,7 @@ add_executable(test_rules
   test_rule_cases.cpp
   test_reactive.cpp
   test_kinematics.cpp
+  test_ttc_rule.cpp
 )
 target_link_libraries(test_rules PRIVATE cf::rules cf::io nlohmann_json::nlohmann_json cf_test_support)
 gtest_discover_tests(test_rules)
