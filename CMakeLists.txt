@@ -27,6 +27,7 @@ find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 
 include(cmake/warnings.cmake)
+include(cmake/malloc.cmake)
 
 set(CF_VERSION "${PROJECT_VERSION}")
 

@@ -10,6 +10,7 @@ PKGS=(
   nlohmann-json3-dev libcli11-dev libpugixml-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-dev
+  libmimalloc-dev
 )
 # SUMO (cfgen synth and its tests) and a single-node Slurm with munge (the Slurm array test of cfgen
 # export). CF_WITH_SYNTH=0 / CF_WITH_EXPORT=0 in the environment leave them out (then configure with
