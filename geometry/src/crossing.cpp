@@ -34,6 +34,8 @@ struct SideScan {
 
 /// Segments per run of IndexedPolyline::chunk_.
 constexpr std::size_t kChunk = 8;
+/// Chunks per run of IndexedPolyline::super_.
+constexpr std::size_t kSuper = 8;
 /// Slack (m) on every pruning bound, far above the rounding of the bounds themselves: a pruned segment is
 /// farther than the current minimum by more than this, so pruning never changes a minimum.
 constexpr double kPruneSlack_m = 1e-6;
@@ -92,6 +94,20 @@ IndexedPolyline::IndexedPolyline(Polyline2 line) : line_(std::move(line)) {
     chunk_.push_back(b);
     grow(all_, b);
   }
+  for (std::size_t c = 0; c < chunk_.size(); c += kSuper) {
+    Box b = chunk_[c];
+    for (std::size_t i = c + 1; i < std::min(chunk_.size(), c + kSuper); ++i) grow(b, chunk_[i]);
+    super_.push_back(b);
+  }
+}
+
+template <typename SkipBox, typename Visit>
+void IndexedPolyline::for_chunks(SkipBox&& skip, Visit&& visit) const {
+  for (std::size_t s = 0; s < super_.size(); ++s) {
+    if (skip(super_[s])) continue;
+    for (std::size_t c = s * kSuper; c < std::min(chunk_.size(), (s + 1) * kSuper); ++c)
+      if (!skip(chunk_[c]) && !visit(c)) return;
+  }
 }
 
 double IndexedPolyline::side_of(const Eigen::Vector2d& q) const {
@@ -109,11 +125,12 @@ double IndexedPolyline::side_of(const Eigen::Vector2d& q) const {
   const double lim2 = squared_limit(bound.best);
   // Then exactly side_of's scan (index order, first strict minimum) over the segments that can reach it.
   SideScan scan{q};
-  for (std::size_t c = 0; c < chunk_.size(); ++c) {
-    if (distance2(q, chunk_[c]) > lim2) continue;
-    for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i)
-      if (distance2(q, seg_[i]) <= lim2) scan.offer(line_[i], line_[i + 1]);
-  }
+  for_chunks([&](const Box& b) { return distance2(q, b) > lim2; },
+             [&](std::size_t c) {
+               for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i)
+                 if (distance2(q, seg_[i]) <= lim2) scan.offer(line_[i], line_[i + 1]);
+               return true;
+             });
   return scan.result();
 }
 
@@ -148,19 +165,24 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
     double best2 = detail::local_segment_rect_distance2(la, lb, fr.hl, fr.hw);
     std::size_t best_i = warm;
     double lim2 = squared_limit(std::sqrt(best2));
-    for (std::size_t c = 0; c < line.chunk_.size() && best2 > 0.0; ++c) {
-      if (distance2(bb, line.chunk_[c]) > lim2) continue;
-      for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i) {
-        if (i == warm || distance2(bb, line.seg_[i]) > lim2) continue;
-        local(i, la, lb);
-        if (detail::local_segment_bbox_rect_distance2(la, lb, fr.hl, fr.hw) > lim2) continue;
-        const double d2 = detail::local_segment_rect_distance2(la, lb, fr.hl, fr.hw);
-        if (d2 < best2) {
-          best2 = d2, best_i = i;
-          if (best2 == 0.0) break;
-          lim2 = squared_limit(std::sqrt(best2));
-        }
-      }
+    // Chunks in index order, skipping those whose box is beyond lim2 (lim2 only shrinks, so a run skipped by
+    // its enclosing box holds only chunks that would each have been skipped: the same segments are visited).
+    if (best2 > 0.0) {
+      line.for_chunks([&](const Box& b) { return distance2(bb, b) > lim2; },
+                      [&](std::size_t c) {
+                        for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i) {
+                          if (i == warm || distance2(bb, line.seg_[i]) > lim2) continue;
+                          local(i, la, lb);
+                          if (detail::local_segment_bbox_rect_distance2(la, lb, fr.hl, fr.hw) > lim2) continue;
+                          const double d2 = detail::local_segment_rect_distance2(la, lb, fr.hl, fr.hw);
+                          if (d2 < best2) {
+                            best2 = d2, best_i = i;
+                            if (best2 == 0.0) break;
+                            lim2 = squared_limit(std::sqrt(best2));
+                          }
+                        }
+                        return best2 > 0.0;
+                      });
     }
     warm = best_i;
     return std::sqrt(best2);
@@ -205,11 +227,12 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
         ia.add_disk(e1.center, detail::half_diagonal(e1));
         if (overlaps(ia, line.all_)) {
           near.clear();
-          for (std::size_t c = 0; c < line.chunk_.size(); ++c) {
-            if (!overlaps(ia, line.chunk_[c])) continue;
-            for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i)
-              if (overlaps(ia, line.seg_[i])) near.push_back(i);
-          }
+          line.for_chunks([&](const Box& b) { return !overlaps(ia, b); },
+                          [&](std::size_t c) {
+                            for (std::size_t i = c * kChunk; i < std::min(nseg, (c + 1) * kChunk); ++i)
+                              if (overlaps(ia, line.seg_[i])) near.push_back(i);
+                            return true;
+                          });
           if (!near.empty()) {  // else may_hit would be false on the whole interval: no contact in it
             auto may_hit = [&](double f0, double f1) {
               const auto h = detail::swept_hull(detail::lerp_box(e0, e1, f0), detail::lerp_box(e0, e1, f1));

@@ -239,5 +239,48 @@ TEST(CrossingProperty, IndexedPolylineMatchesPlainDefinitions) {
   EXPECT_LT(near_misses, 10);
 }
 
+// Property: on long, finely sampled lines (a map edge of thousands of vertices, the index's runs of runs of
+// segments in play) the indexed queries still equal the plain definitions bit for bit: side_of, the minimum
+// distance over the dense states, first_within_us and the swept first contact.
+TEST(CrossingProperty, IndexedPolylineOnLongFinelySampledLinesMatchesPlainDefinitions) {
+  test::Rng rng(0x5eed0504);
+  int contacts = 0;
+  for (int c = 0; c < 60; ++c) {
+    const Eigen::Vector2d origin = (c % 3 == 0) ? Eigen::Vector2d(rng.uniform(3e5, 7e5), rng.uniform(4e6, 6e6))
+                                                : Eigen::Vector2d::Zero();
+    // A winding road edge through the rollout's area: 1,000-4,000 vertices 0.05-0.5 m apart.
+    const int n = 1000 + static_cast<int>(rng.uniform(0, 3000));
+    Polyline2 line;
+    Eigen::Vector2d q = origin + Eigen::Vector2d(rng.uniform(-150, -60), rng.uniform(-20, 20));
+    double dir = rng.uniform(-0.5, 0.5);
+    for (int i = 0; i < n; ++i) {
+      line.push_back(q);
+      dir += rng.uniform(-0.05, 0.05);
+      q += rng.uniform(0.05, 0.5) * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+    }
+    const Rollout r = random_rollout(rng, 100000, c % 2 ? 3.0 : 0.6, origin);
+    const IndexedPolyline ix(line);
+    SCOPED_TRACE("case " + std::to_string(c) + ", " + std::to_string(n) + " vertices");
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector2d p = origin + Eigen::Vector2d(rng.uniform(-160, 160), rng.uniform(-80, 80));
+      ASSERT_EQ(ix.side_of(p), side_of(line, p)) << test::repr(p);
+    }
+    const double w = rng.uniform(0.0, 3.0);
+    const PolylineContact pc = polyline_contact(r, ix, w);
+    double min_d = std::numeric_limits<double>::infinity();
+    std::optional<std::int64_t> first_within;
+    for (const auto& s : r.states) {
+      const double d = distance(s.box, line);
+      min_d = std::min(min_d, d);
+      if (!first_within && d <= w) first_within = s.t_us;
+    }
+    ASSERT_EQ(pc.min_distance_m, min_d);
+    ASSERT_EQ(pc.first_within_us, first_within);
+    ASSERT_EQ(pc.first_contact_us, reference_first_contact(r, line));
+    contacts += pc.first_contact_us.has_value();
+  }
+  EXPECT_GT(contacts, 3);
+}
+
 }  // namespace
 }  // namespace cf::geometry

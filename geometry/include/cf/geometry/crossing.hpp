@@ -40,9 +40,14 @@ class IndexedPolyline {
 
  private:
   friend PolylineContact polyline_contact(const Rollout&, const IndexedPolyline&, double);
+  /// visit(c) for every chunk c in index order whose box and enclosing run box are not skip(box)-ed, until
+  /// visit returns false.
+  template <typename SkipBox, typename Visit>
+  void for_chunks(SkipBox&& skip, Visit&& visit) const;
   Polyline2 line_;
   std::vector<Box> seg_;    ///< per segment (a single point is one degenerate segment)
   std::vector<Box> chunk_;  ///< per run of kChunk consecutive segments
+  std::vector<Box> super_;  ///< per run of kSuper consecutive chunks (long lines: the chunk scan skips whole runs)
   Box all_{0, 0, -1, -1};
 };
 
