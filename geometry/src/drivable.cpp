@@ -155,11 +155,12 @@ struct DrivableArea::Impl {
   }
 
   /// Distance from p to the nearest boundary segment (the minimum of point_segment_distance over all of them).
-  double point_boundary_distance(const Eigen::Vector2d& p) const {
+  /// With `below_m` (> 0): that distance when it is below `below_m` (the same double), else some value >= below_m.
+  double point_boundary_distance(const Eigen::Vector2d& p, double below_m = kInf) const {
     double best = kInf;
     tree.minimum([&](const detail::Aabb& b) { return b.distance2_to(p); },
                  [&](const Segment& s) { return best = std::min(best, point_segment_distance(p, s.a, s.b)); },
-                 std::max(slack_m, slack_at(std::max(std::abs(p.x()), std::abs(p.y())))));
+                 std::max(slack_m, slack_at(std::max(std::abs(p.x()), std::abs(p.y())))), below_m);
     return best;
   }
 
@@ -190,13 +191,26 @@ struct DrivableArea::Impl {
       int i0, i1, j0, j1;
       double bound;
     };
+    // A block's bound is sd(q) + r + slack (q its centre, r its radius). A block whose bound is <= worst is
+    // dropped unexplored, and then only that fact matters, not the bound's value: for a centre inside the area
+    // (bound = (-d + r) + slack, non-increasing in the distance d also in floating point) the boundary is
+    // searched only for a distance below the one that drops the block (a nearer segment gives the exact
+    // distance; none proves the drop). Every block that is kept gets the exact bound, so the blocks explored,
+    // their order and the result are those of the exact bounds.
     auto make_block = [&](int i0, int i1, int j0, int j1) {
       const double uc = 0.5 * (u_at(i0) + u_at(i1)), vc = 0.5 * (v_at(j0) + v_at(j1));
       const double hu = 0.5 * (u_at(i1) - u_at(i0)), hv = 0.5 * (v_at(j1) - v_at(j0));
       const Eigen::Vector2d q = c + uc * ax + vc * ay;
-      const double d = point_boundary_distance(q);
-      const double sd = inside(q) ? -d : d;
-      return Block{i0, i1, j0, j1, sd + std::sqrt(hu * hu + hv * hv) + slack};
+      const double r = std::sqrt(hu * hu + hv * hv);
+      if (!inside(q)) return Block{i0, i1, j0, j1, point_boundary_distance(q) + r + slack};
+      const double drop_at = r + 2.0 * slack - worst;  // a distance at least this drops the block (with margin)
+      if (drop_at > 0.0) {
+        const double d = point_boundary_distance(q, drop_at);
+        if (d < drop_at) return Block{i0, i1, j0, j1, -d + r + slack};  // exact
+      }
+      const double at_most = -std::max(drop_at, 0.0) + r + slack;  // the bound for any distance >= max(drop_at, 0)
+      if (at_most <= worst) return Block{i0, i1, j0, j1, at_most};
+      return Block{i0, i1, j0, j1, -point_boundary_distance(q) + r + slack};
     };
     // Depth-first, the child with the larger bound first; blocks of at most kLeaf samples are scanned.
     constexpr int kLeaf = 4;

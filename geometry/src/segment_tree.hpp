@@ -32,10 +32,16 @@ class SegmentTree {
   /// the current minimum (m). A node or segment is skipped only when lower2 exceeds (minimum + slack_m)^2, so
   /// with a slack above the rounding of lower2 and of the values every segment that could lower the minimum is
   /// visited. The nearer child is visited first; the search stops when visit returns 0.
+  ///
+  /// With `below_m` (> 0) only a minimum below it is wanted: the search starts with that limit, so every segment
+  /// that could give a value below `below_m` is still visited (the minimum is exact when it is below `below_m`),
+  /// and the others may be skipped.
   template <class Lower2, class Visit>
-  void minimum(Lower2&& lower2, Visit&& visit, double slack_m) const {
+  void minimum(Lower2&& lower2, Visit&& visit, double slack_m,
+               double below_m = std::numeric_limits<double>::infinity()) const {
     if (nodes_.empty()) return;
     double lim2 = std::numeric_limits<double>::infinity();
+    if (below_m < std::numeric_limits<double>::infinity()) lim2 = (below_m + slack_m) * (below_m + slack_m);
     auto update = [&](double best) {
       const double l = best + slack_m;
       lim2 = l * l;

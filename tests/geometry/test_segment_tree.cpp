@@ -67,6 +67,37 @@ TEST(SegmentTreeProperty, PointMinimumEqualsTheLinearScan) {
   }
 }
 
+// Property: with a limit below_m the minimum is the linear scan's whenever that is below the limit, and never
+// below the limit otherwise (the search may then stop early); limits around the true minimum are included.
+TEST(SegmentTreeProperty, MinimumBelowALimitIsExactBelowIt) {
+  test::Rng rng(0x5eed1704);
+  const auto segs = soup(rng, 5000);
+  const SegmentTree tree(segs);
+  int below = 0, above = 0;
+  for (int c = 0; c < 600; ++c) {
+    const Eigen::Vector2d p(rng.uniform(-700, 700), rng.uniform(-400, 400));
+    double ref = std::numeric_limits<double>::infinity();
+    for (const auto& s : segs) ref = std::min(ref, point_segment_distance(p, s.a, s.b));
+    const double limits[] = {ref * rng.uniform(0.0, 1.0), ref, std::nextafter(ref, 0.0), std::nextafter(ref, 1e9),
+                             ref * rng.uniform(1.0, 3.0), 1e-12};
+    for (const double lim : limits) {
+      double best = std::numeric_limits<double>::infinity();
+      tree.minimum([&](const Aabb& b) { return b.distance2_to(p); },
+                   [&](const TreeSegment& s) { return best = std::min(best, point_segment_distance(p, s.a, s.b)); },
+                   1e-9, lim);
+      if (ref < lim) {
+        ++below;
+        EXPECT_EQ(best, ref) << "point " << repr(p) << " limit " << lim;
+      } else {
+        ++above;
+        EXPECT_GE(best, lim) << "point " << repr(p) << " limit " << lim;
+      }
+    }
+  }
+  EXPECT_GT(below, 600);
+  EXPECT_GT(above, 600);
+}
+
 // Property: on an axis-aligned grid of unit segments (many segments at exactly the same distance) the minimum
 // is still the linear scan's, for points on and off the grid lines.
 TEST(SegmentTreeProperty, TiesOnAGridKeepTheExactMinimum) {
