@@ -154,20 +154,22 @@ struct DrivableArea::Impl {
     }
   }
 
-  /// Distance from p to the nearest boundary segment (the minimum of point_segment_distance over all of them).
-  /// With `below_m` (> 0): that distance when it is below `below_m` (the same double), else some value >= below_m.
-  double point_boundary_distance(const Eigen::Vector2d& p, double below_m = kInf) const {
+  /// Distance d from p to the nearest boundary segment (the minimum of point_segment_distance over all of them).
+  /// With `below_m` (> 0): d when d < below_m (the same double), else some value >= below_m. With `stop_m`
+  /// (>= 0): d when d > stop_m, else some value in [d, stop_m] (the search stops at the first segment within
+  /// stop_m).
+  double point_boundary_distance(const Eigen::Vector2d& p, double below_m = kInf, double stop_m = -1.0) const {
     double best = kInf;
     tree.minimum([&](const detail::Aabb& b) { return b.distance2_to(p); },
-                 [&](const Segment& s) { return best = std::min(best, point_segment_distance(p, s.a, s.b)); },
+                 [&](const Segment& s) {
+                   best = std::min(best, point_segment_distance(p, s.a, s.b));
+                   return best <= stop_m ? 0.0 : best;  // 0 ends the search
+                 },
                  std::max(slack_m, slack_at(std::max(std::abs(p.x()), std::abs(p.y())))), below_m);
     return best;
   }
 
-  /// Distance of p from the area (0 inside).
-  double excursion(const Eigen::Vector2d& p) const { return inside(p) ? 0.0 : point_boundary_distance(p); }
-
-  /// The largest excursion(p) over the (nl+1) x (nw+1) samples p = c + u_i ax + v_j ay of a box with half
+  /// The largest excursion(p) (the distance of p from the area, 0 inside) over the (nl+1) x (nw+1) samples p = c + u_i ax + v_j ay of a box with half
   /// extents hl, hw (u_i = -hl + 2 hl i / nl, v_j likewise; nl, nw the smallest counts giving a spacing of at
   /// most kSampleStep_m). Exactly the maximum over every sample, found by branch and bound: the signed
   /// distance to the boundary (negative inside) is 1-Lipschitz, so no sample of a block of the sample grid
@@ -183,9 +185,16 @@ struct DrivableArea::Impl {
     const int nw = std::max(1, static_cast<int>(std::ceil(2.0 * hw / kSampleStep_m)));
     auto u_at = [&](int i) { return -hl + 2.0 * hl * i / nl; };
     auto v_at = [&](int j) { return -hw + 2.0 * hw * j / nw; };
-    auto sample = [&](int i, int j) { return excursion(c + u_at(i) * ax + v_at(j) * ay); };
+    // A sample's excursion, exact when it is above `above` (the maximum so far), else some value <= above: the
+    // maximum is the same double.
+    auto sample = [&](int i, int j, double above) {
+      const Eigen::Vector2d p = c + u_at(i) * ax + v_at(j) * ay;
+      return inside(p) ? 0.0 : point_boundary_distance(p, kInf, above);
+    };
     // The corners first: a box poking out of the area usually has its farthest sample there.
-    double worst = std::max({lower, sample(0, 0), sample(nl, 0), sample(0, nw), sample(nl, nw)});
+    double worst = lower;
+    for (const auto& [i, j] : {std::pair{0, 0}, std::pair{nl, 0}, std::pair{0, nw}, std::pair{nl, nw}})
+      worst = std::max(worst, sample(i, j, worst));
     const double slack = std::max(slack_m, slack_at(std::max(std::abs(c.x()), std::abs(c.y())) + hl + hw));
     struct Block {
       int i0, i1, j0, j1;
@@ -202,7 +211,15 @@ struct DrivableArea::Impl {
       const double hu = 0.5 * (u_at(i1) - u_at(i0)), hv = 0.5 * (v_at(j1) - v_at(j0));
       const Eigen::Vector2d q = c + uc * ax + vc * ay;
       const double r = std::sqrt(hu * hu + hv * hv);
-      if (!inside(q)) return Block{i0, i1, j0, j1, point_boundary_distance(q) + r + slack};
+      if (!inside(q)) {
+        // bound = (d + r) + slack, non-decreasing in d: the search may stop at a distance that drops the block.
+        const double stop = worst - r - 2.0 * slack;
+        const double d = point_boundary_distance(q, kInf, stop);
+        if (d > stop) return Block{i0, i1, j0, j1, d + r + slack};  // the search ran to the end: exact
+        const double at_most = d + r + slack;                      // d >= the distance: at least the bound
+        if (at_most <= worst) return Block{i0, i1, j0, j1, at_most};
+        return Block{i0, i1, j0, j1, point_boundary_distance(q) + r + slack};
+      }
       const double drop_at = r + 2.0 * slack - worst;  // a distance at least this drops the block (with margin)
       if (drop_at > 0.0) {
         const double d = point_boundary_distance(q, drop_at);
@@ -223,7 +240,7 @@ struct DrivableArea::Impl {
       const int ni = b.i1 - b.i0 + 1, nj = b.j1 - b.j0 + 1;
       if (static_cast<long long>(ni) * nj <= kLeaf) {
         for (int i = b.i0; i <= b.i1; ++i)
-          for (int j = b.j0; j <= b.j1; ++j) worst = std::max(worst, sample(i, j));
+          for (int j = b.j0; j <= b.j1; ++j) worst = std::max(worst, sample(i, j, worst));
         continue;
       }
       Block lo, hi;

@@ -187,6 +187,33 @@ TEST(DrivableProperty, ExcursionOfFarAndLargeBoxesMatchesTheFullSampleScan) {
 }
 
 
+// Property: boxes poking slightly out of a finely sampled edge (excursions up to a few decimetres, where the
+// branch and bound over the samples explores the blocks along the boundary and stops searches early) get the
+// full scan's excursion, with and without a floor below it.
+TEST(DrivableProperty, SlightExcursionsOverAFinelySampledEdgeMatchTheFullSampleScan) {
+  const std::vector<PolygonWithHoles2> polys = corridor_with_island(600);
+  const DrivableArea area(polys);
+  test::Rng rng(0x5eed0404);
+  int outside = 0;
+  for (int c = 0; c < 100; ++c) {
+    // Centre near the lower edge y = 3 sin(x / 8) - 4, heading roughly along it.
+    const double x = rng.uniform(5, 95);
+    const double y = 3 * std::sin(x / 8) - 4 + rng.uniform(0.5, 1.6);
+    const OrientedBox b{{x, y}, rng.uniform(-0.3, 0.3) + std::atan(3.0 / 8.0 * std::cos(x / 8)), rng.uniform(1.5, 2.5),
+                        rng.uniform(0.8, 1.1)};
+    SCOPED_TRACE("box " + repr(b));
+    const double ref = brute_inset(polys, b);
+    if (ref > 0) continue;
+    ++outside;
+    EXPECT_NEAR(area.inset_clearance(b), ref, 1e-12);
+    const double floor = ref * rng.uniform(0.0, 2.0);
+    const double v = area.inset_clearance(b, floor);
+    if (ref < floor) EXPECT_NEAR(v, ref, 1e-12);
+    else EXPECT_GE(v, floor);
+  }
+  EXPECT_GT(outside, 30);
+}
+
 // Property: with a floor, the clearance is exact below it and at least the floor otherwise.
 TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
   const std::vector<PolygonWithHoles2> polys = corridor_with_island(60);
