@@ -16,6 +16,8 @@ namespace cf::geometry {
 namespace {
 /// Segments per run box, and the shortest line that gets run boxes (a plain scan is as fast below it).
 constexpr std::size_t kRun = 8;
+/// Runs per group box (FrenetFrame::groups_).
+constexpr std::size_t kGroup = 8;
 constexpr std::size_t kMinIndexed = 24;
 /// A run box this much farther than the best distance cannot hold a segment at or below it: far above the
 /// rounding of a point-segment distance, so the pruned search returns the plain scan's segment.
@@ -69,6 +71,18 @@ FrenetFrame::FrenetFrame(Polyline2 line) : line_(std::move(line)) {
         r.hi = r.hi.cwiseMax(line_[i]);
       }
       runs_.push_back(r);
+    }
+    for (std::size_t b = 0; b < runs_.size(); b += kGroup) {
+      Run g;
+      g.begin = b;
+      g.end = std::min(b + kGroup, runs_.size());
+      g.lo = runs_[b].lo;
+      g.hi = runs_[b].hi;
+      for (std::size_t r = b + 1; r < g.end; ++r) {
+        g.lo = g.lo.cwiseMin(runs_[r].lo);
+        g.hi = g.hi.cwiseMax(runs_[r].hi);
+      }
+      groups_.push_back(g);
     }
   }
 }
@@ -143,8 +157,12 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q, std::size_t& segment)
       return box_distance2(r.lo, r.hi, q) > lim * lim;
     };
     if (!beyond(runs_[first])) scan(runs_[first].begin, runs_[first].end, q, best, bi, bt);
-    for (std::size_t r = 0; r < runs_.size(); ++r)
-      if (r != first && !beyond(runs_[r])) scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
+    // The bound only shrinks, so a group beyond it holds only runs that would each be skipped.
+    for (const Run& g : groups_) {
+      if (beyond(g)) continue;
+      for (std::size_t r = g.begin; r < g.end; ++r)
+        if (r != first && !beyond(runs_[r])) scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
+    }
   }
   segment = bi;
   const Eigen::Vector2d d = line_[bi + 1] - line_[bi];
@@ -170,8 +188,13 @@ bool FrenetFrame::farther_than(const Eigen::Vector2d& q, double r_m) const {
   if (runs_.empty()) return !within(0, n);
   if (within(0, 1) || within(n - 1, n)) return false;
   const double lim = r_m + kRunSlack_m;
-  for (const Run& r : runs_)
-    if (!(box_distance2(r.lo, r.hi, q) > lim * lim) && within(r.begin, r.end)) return false;
+  for (const Run& g : groups_) {
+    if (box_distance2(g.lo, g.hi, q) > lim * lim) continue;  // so is every run of the group
+    for (std::size_t k = g.begin; k < g.end; ++k) {
+      const Run& r = runs_[k];
+      if (!(box_distance2(r.lo, r.hi, q) > lim * lim) && within(r.begin, r.end)) return false;
+    }
+  }
   return true;
 }
 

@@ -113,13 +113,14 @@ Polyline2 random_line(test::Rng& rng, int n, bool grid) {
 // Property: the run-box search returns the plain scan's projection bit for bit (s, d), ties included (grid
 // lines and grid queries make equal distances to several segments), from any start segment, and
 // farther_than(q, r) is exactly
-// |project(q).d_m| > r, also for r at, just below and just above that distance.
+// |project(q).d_m| > r, also for r at, just below and just above that distance. The last 20 lines have
+// 1,000-3,000 vertices (many groups of runs).
 TEST(FrenetProperty, IndexedProjectionEqualsThePlainScan) {
   test::Rng rng(0x5eed0602);
   int ties = 0;
-  for (int c = 0; c < 300; ++c) {
+  for (int c = 0; c < 320; ++c) {
     const bool grid = c % 2 == 0;
-    const int n = 2 + static_cast<int>(rng.uniform(0, 200));
+    const int n = c < 300 ? 2 + static_cast<int>(rng.uniform(0, 200)) : 1000 + static_cast<int>(rng.uniform(0, 2000));
     const Polyline2 line = random_line(rng, n, grid);
     const FrenetFrame f(line);
     for (int k = 0; k < 60; ++k) {

@@ -64,6 +64,9 @@ class FrenetFrame {
     std::size_t begin = 0, end = 0;  // segments [begin, end)
   };
   std::vector<Run> runs_;
+  // Bounding boxes of groups of consecutive runs (runs [begin, end)): a group whose box is beyond the bound
+  // holds only runs that are, so long lines skip whole groups.
+  std::vector<Run> groups_;
 };
 
 /// `line` without consecutive vertices closer than 1e-6 m (FrenetFrame's precondition).
