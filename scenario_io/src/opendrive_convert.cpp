@@ -174,7 +174,7 @@ std::vector<double> sample_positions(const odr::Road& road, std::size_t si, cons
   auto step_at = [&](double s, double h_guess) {
     double k = 0.0, speed = 1.0;
     for (double probe : {s, s + 0.5 * h_guess, s + h_guess}) {
-      const odr::RefPoint r = road.plan_view.evaluate(std::min(probe, s1));
+      const odr::Shape r = road.plan_view.shape_at(std::min(probe, s1));
       k = std::max(k, std::abs(r.curvature_1pm));
       speed = std::max(speed, r.speed);
     }
@@ -212,8 +212,7 @@ SectionSamples sample_section(const odr::Road& road, std::size_t si, const OpenD
   SectionSamples ss;
   ss.s = sample_positions(road, si, o);
   const auto& sec = road.sections[si];
-  ss.ref.reserve(ss.s.size());
-  for (double s : ss.s) ss.ref.push_back(road.plan_view.evaluate(s));
+  ss.ref = road.plan_view.evaluate_sorted(ss.s);
   ss.t[0].reserve(ss.s.size());
   for (double s : ss.s) ss.t[0].push_back(road.border_t(si, 0, s));
   for (int id = 1; id <= static_cast<int>(sec.left.size()); ++id)

@@ -33,21 +33,32 @@ Eigen::Vector2d rotate(double hdg, double u, double v) {
   return {c * u - s * v, s * u + c * v};
 }
 
-RefPoint eval_spiral(const Geometry& g, double ds) {
+double spiral_rate(const Geometry& g) {
+  return g.length_m > 0.0 ? (g.curv_end_1pm - g.curv_start_1pm) / g.length_m : 0.0;
+}
+
+/// Displacement of a spiral from ds = a to ds = b (0 <= a <= b): composite Gauss-Legendre with panels of at
+/// most 2 m and 0.1 rad of turn (the turn bounded by |k(a)| h + |dk| h^2 / 2 over h = b - a).
+Eigen::Vector2d spiral_offset(const Geometry& g, double a, double b) {
+  if (b <= a) return Eigen::Vector2d::Zero();
   const double k0 = g.curv_start_1pm;
-  const double dk = g.length_m > 0.0 ? (g.curv_end_1pm - g.curv_start_1pm) / g.length_m : 0.0;
+  const double dk = spiral_rate(g);
   auto theta = [&](double u) { return g.hdg_rad + k0 * u + 0.5 * dk * u * u; };
+  const double h = b - a;
+  const double turn = std::abs(k0 + dk * a) * h + 0.5 * std::abs(dk) * h * h;
+  const int panels = std::max({1, static_cast<int>(std::ceil(h / 2.0)), static_cast<int>(std::ceil(turn / 0.1))});
+  const double x = integrate([&](double u) { return std::cos(theta(u)); }, a, b, panels);
+  const double y = integrate([&](double u) { return std::sin(theta(u)); }, a, b, panels);
+  return {x, y};
+}
+
+/// The spiral's point at ds whose displacement from the geometry's start is `offset`.
+RefPoint spiral_point(const Geometry& g, double ds, const Eigen::Vector2d& offset) {
+  const double k0 = g.curv_start_1pm;
+  const double dk = spiral_rate(g);
   RefPoint r;
-  if (ds > 0.0) {
-    const double turn = std::abs(k0) * ds + 0.5 * std::abs(dk) * ds * ds;
-    const int panels = std::max({1, static_cast<int>(std::ceil(ds / 2.0)), static_cast<int>(std::ceil(turn / 0.1))});
-    const double x = integrate([&](double u) { return std::cos(theta(u)); }, 0.0, ds, panels);
-    const double y = integrate([&](double u) { return std::sin(theta(u)); }, 0.0, ds, panels);
-    r.pose.position = {g.x_m + x, g.y_m + y};
-  } else {
-    r.pose.position = {g.x_m, g.y_m};
-  }
-  r.pose.yaw_rad = wrap_angle(theta(ds));
+  r.pose.position = {g.x_m + offset.x(), g.y_m + offset.y()};
+  r.pose.yaw_rad = wrap_angle(g.hdg_rad + k0 * ds + 0.5 * dk * ds * ds);
   r.curvature_1pm = k0 + dk * ds;
   return r;
 }
@@ -119,7 +130,7 @@ RefPoint evaluate(const Geometry& g, double ds_m) {
       return r;
     }
     case GeometryKind::kSpiral:
-      return eval_spiral(g, ds);
+      return spiral_point(g, ds, spiral_offset(g, 0.0, ds));
     case GeometryKind::kPoly3:
       return eval_poly3(g, ds);
     case GeometryKind::kParamPoly3:
@@ -138,6 +149,53 @@ std::size_t PlanView::index_at(double s_m) const {
 RefPoint PlanView::evaluate(double s_m) const {
   const Geometry& g = geometries[index_at(s_m)];
   return odr::evaluate(g, s_m - g.s0_m);
+}
+
+Shape shape_at(const Geometry& g, double ds_m) {
+  switch (g.kind) {
+    case GeometryKind::kLine:
+      return {};
+    case GeometryKind::kArc:
+      return {g.curvature_1pm, 1.0};
+    case GeometryKind::kSpiral:
+      return {g.curv_start_1pm + spiral_rate(g) * std::clamp(ds_m, 0.0, g.length_m), 1.0};
+    case GeometryKind::kPoly3:
+    case GeometryKind::kParamPoly3:
+      break;
+  }
+  const RefPoint r = odr::evaluate(g, ds_m);
+  return {r.curvature_1pm, r.speed};
+}
+
+Shape PlanView::shape_at(double s_m) const {
+  const Geometry& g = geometries[index_at(s_m)];
+  return odr::shape_at(g, s_m - g.s0_m);
+}
+
+std::vector<RefPoint> PlanView::evaluate_sorted(const std::vector<double>& s_m) const {
+  std::vector<RefPoint> out;
+  out.reserve(s_m.size());
+  std::size_t spiral = geometries.size();  // the spiral being walked, if any
+  double walked = 0.0;                      // its ds reached so far
+  Eigen::Vector2d offset = Eigen::Vector2d::Zero();
+  for (const double s : s_m) {
+    const std::size_t i = index_at(s);
+    const Geometry& g = geometries[i];
+    if (g.kind != GeometryKind::kSpiral) {
+      out.push_back(odr::evaluate(g, s - g.s0_m));
+      continue;
+    }
+    const double ds = std::clamp(s - g.s0_m, 0.0, g.length_m);
+    if (i != spiral || ds < walked) {  // a new spiral (or s going back): start from its beginning
+      spiral = i;
+      walked = 0.0;
+      offset.setZero();
+    }
+    offset += spiral_offset(g, walked, ds);
+    walked = ds;
+    out.push_back(spiral_point(g, ds, offset));
+  }
+  return out;
 }
 
 }  // namespace cf::io::odr

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -242,6 +243,7 @@ class Parser {
   // -- elements ---------------------------------------------------------------------------------------
   void parse_road(const pugi::xml_node& rn);
   void check_declared_length(const pugi::xml_node& n, const std::string& path, const odr::Road& road);
+  void check_turn(const pugi::xml_node& n, const std::string& path, const odr::Geometry& g);
   void parse_plan_view(const pugi::xml_node& pv, const std::string& path, odr::Road& road);
   void parse_lanes(const pugi::xml_node& lanes, const std::string& path, odr::Road& road);
   bool parse_lane(const pugi::xml_node& ln, const std::string& path, double sec_s, odr::Lane& lane);
@@ -419,6 +421,33 @@ void Parser::check_declared_length(const pugi::xml_node& n, const std::string& p
   error(n, path, msg.str());
 }
 
+// A geometry's declared curvature against its length: no road turns through more than a full circle per 10 m
+// (a mean radius under 1.6 m; hairpins and roundabouts stay above 5 m), so a geometry that does carries a
+// damaged number (a fuzzer's spiral with curvStart="8" over 60 m turns 241 rad). Its sampling would follow
+// the turn (steps of sqrt(8 e / k), quadrature panels of 0.1 rad), so it is rejected here, before any of it.
+void Parser::check_turn(const pugi::xml_node& n, const std::string& path, const odr::Geometry& g) {
+  const double len = g.length_m;
+  double turn = 0.0;  // the integral of |curvature| over the geometry
+  std::ostringstream what;
+  if (g.kind == odr::GeometryKind::kArc) {
+    turn = std::abs(g.curvature_1pm) * len;
+    what << "<arc> (curvature " << g.curvature_1pm << " 1/m)";
+  } else if (g.kind == odr::GeometryKind::kSpiral) {
+    const double a = std::abs(g.curv_start_1pm), b = std::abs(g.curv_end_1pm);
+    const bool crosses = (g.curv_start_1pm < 0.0) != (g.curv_end_1pm < 0.0) && a + b > 0.0;
+    turn = crosses ? len * (a * a + b * b) / (2.0 * (a + b)) : len * (a + b) / 2.0;
+    what << "<spiral> (curvStart " << g.curv_start_1pm << ", curvEnd " << g.curv_end_1pm << " 1/m)";
+  } else {
+    return;
+  }
+  const double bound = 2.0 * std::numbers::pi * std::max(1.0, len / 10.0);
+  if (turn <= bound) return;
+  std::ostringstream msg;
+  msg << what.str() << " turns through " << turn << " rad over its " << len
+      << " m: more than a full circle per 10 m of length (at most " << bound << " rad here); no road bends like that";
+  error(n, path, msg.str());
+}
+
 void Parser::parse_plan_view(const pugi::xml_node& pv, const std::string& path, odr::Road& road) {
   int idx = 0;
   for (const pugi::xml_node& gn : pv.children("geometry")) {
@@ -478,7 +507,9 @@ void Parser::parse_plan_view(const pugi::xml_node& pv, const std::string& path, 
       error(kind, kp, "unsupported geometry type <" + k + "> (supported: line, arc, spiral, poly3, paramPoly3)");
       ok = false;
     }
-    if (ok) road.plan_view.geometries.push_back(g);
+    if (!ok) continue;
+    check_turn(kind, kp, g);
+    road.plan_view.geometries.push_back(g);
   }
   if (idx == 0) error(pv, path, "<planView> has no <geometry>");
   std::stable_sort(road.plan_view.geometries.begin(), road.plan_view.geometries.end(),

@@ -8,6 +8,7 @@ set(CF_IO_TEST_SOURCES
   test_opendrive.cpp
   test_opendrive_lookup.cpp
   test_opendrive_cache.cpp
+  test_opendrive_sampling.cpp
   test_bench2drive_frame.cpp
   test_bench2drive.cpp
   test_commonroad.cpp

@@ -46,11 +46,26 @@ struct RefPoint {
 /// arc length with Newton's method on the same quadrature.
 RefPoint evaluate(const Geometry& g, double ds_m);
 
+/// Curvature and speed of a geometry at one ds, as `evaluate` gives them (bit for bit), without a spiral's
+/// position integral: what the sampler's step control probes several times per sample.
+struct Shape {
+  double curvature_1pm = 0;
+  double speed = 1.0;
+};
+Shape shape_at(const Geometry& g, double ds_m);
+
 /// A road's plan view: geometries sorted by s0_m. `evaluate(s)` picks the geometry containing s
 /// (the last one for s past the end) and evaluates it. Precondition: !geometries.empty().
 struct PlanView {
   std::vector<Geometry> geometries;
   RefPoint evaluate(double s_m) const;
+  /// `evaluate(s)` of every s of a non-decreasing sequence in one pass: a spiral's position is integrated
+  /// from the previous s on the same spiral instead of from the spiral's start, so the cost is linear in the
+  /// samples and the turn (per-sample `evaluate` is quadratic on a long, tightly turning spiral). Differs from
+  /// `evaluate` by the rounding of the summed panels only (below 1e-9 m on road-sized spirals:
+  /// `OpenDriveGeometry.EvaluateSortedMatchesPointwiseEvaluation`). A decreasing s restarts the walk.
+  std::vector<RefPoint> evaluate_sorted(const std::vector<double>& s_m) const;
+  Shape shape_at(double s_m) const;
   /// Index of the geometry covering s (the last one with s0_m <= s; 0 for s below the first).
   std::size_t index_at(double s_m) const;
 };
