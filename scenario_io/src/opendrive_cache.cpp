@@ -356,7 +356,8 @@ std::optional<Diagnostic> write_map_cache(const std::string& entry, const std::s
 }
 
 constexpr const char* kFormat = "cfgen.mapcache";
-constexpr int kVersion = 2;  // 2: sealed ("self_sha256")
+constexpr int kVersion = 3;  // 2: sealed ("self_sha256"); 3: spirals integrated in one pass, the turn check
+                              // (an older entry may hold a map the reader now rejects: a miss)
 
 // The seal: the header's last member `"self_sha256":"<64 hex>"` is the SHA-256 of the whole entry (header,
 // newline, payload) with those digits written as '0', so every changed byte and every truncation shows.
