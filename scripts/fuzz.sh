@@ -67,7 +67,7 @@ seeds() {
     fuzz_trajectory_json) ls tests/data/scenes/trajectory_ego.json; find tests/data -name '*traj*.json' ;;
     fuzz_thresholds_json) find tests/data -name '*thresholds*.json' ;;
     fuzz_tuple_jsonl) find tests/data -name '*.jsonl' ;;
-    fuzz_opendrive) find tests/data -name '*.xodr' ;;
+    fuzz_opendrive) find tests/data -name '*.xodr'; ls ../shared/data/esmini/resources/xodr/*.xodr ;;  # esmini: junctions, objects
     fuzz_bench2drive_frame) find tests/data/bench2drive -path '*anno*' -name '*.json*' | sort | head -40 ;;
     fuzz_bench2drive_gzip) ls "$GEN"/frames/* ;;
     fuzz_commonroad) ls tests/data/commonroad/*.xml ;;

@@ -101,6 +101,19 @@ TEST_F(CmdSynth, HelpAndErrors) {
   EXPECT_TRUE(!fs::exists(dir_ / "e") || fs::is_empty(dir_ / "e"));  // no partial output
 }
 
+// fuzz_sumo_net finding (seventh session, ASan out of memory): a lane's index="7777...0" (pugixml saturates it
+// to INT_MAX) made cfgen's SUMO network reader resize the edge's lane list to 2^31 names (68 GB). An index
+// outside the edge's lanes is now an error naming the file, line and lane, and nothing is written.
+TEST_F(CmdSynth, ALaneIndexOutsideTheEdgesLanesIsAnErrorNotAHugeAllocation) {
+  const std::string net = std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_sumo_net/lane_index_beyond_int_oom.net.xml";
+  const CmdRun r = cfgen("synth --net \"" + net + "\" --scenes 1 -q -o \"" + (dir_ / "o").string() + "\"");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("lane_index_beyond_int_oom.net.xml:132:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/net/edge[@id=':B3_9']/lane[@id=':B3_9_0']/@index: lane index '7777"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("' is outside 0..0 (the edge has 1 lane)"), std::string::npos) << r.err;
+  EXPECT_TRUE(!fs::exists(dir_ / "o") || fs::is_empty(dir_ / "o"));  // no partial output
+}
+
 // --then-generate --all-classes: every scene gets the reference and all 30 classes, the forced ones counted.
 TEST_F(CmdSynth, ThenGenerateAllClassesForcesEveryClass) {
   const CmdRun r = cfgen("synth --net grid --seed 11 --scenes 2 --json -q -o \"" + (dir_ / "s").string() +

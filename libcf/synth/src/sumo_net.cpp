@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 namespace cf::synth::detail {
@@ -113,7 +114,12 @@ cf::Result<SumoNet> read_sumo_net(const std::string& path, const std::string& la
     edge.from = e.attribute("from").as_string();
     edge.to = e.attribute("to").as_string();
     if (edge.id.empty()) err(e, "/net/edge", "edge without id");
-    for (const pugi::xml_node l : e.children("lane")) {
+    // An edge's n lanes are numbered 0..n-1 by their index, each once; a declared index outside that is an
+    // error, not an allocation of index + 1 slots (a fuzzed index="7777...0" asked for 2^31).
+    const auto lane_nodes = e.children("lane");
+    const auto lane_count = static_cast<std::size_t>(std::distance(lane_nodes.begin(), lane_nodes.end()));
+    edge.lanes.resize(lane_count);
+    for (const pugi::xml_node l : lane_nodes) {
       NetLane lane;
       lane.id = l.attribute("id").as_string();
       lane.edge_id = edge.id;
@@ -141,8 +147,14 @@ cf::Result<SumoNet> read_sumo_net(const std::string& path, const std::string& la
       if (const pugi::xml_node ng = l.child("neigh")) lane.neigh = ng.attribute("lane").as_string();
       for (const pugi::xml_node p : l.children("param"))
         if (std::string(p.attribute("key").as_string()) == "origId") lane.orig_id = p.attribute("value").as_string();
-      edge.lanes.resize(std::max<std::size_t>(edge.lanes.size(), static_cast<std::size_t>(lane.index) + 1));
-      if (lane.index >= 0) edge.lanes[static_cast<std::size_t>(lane.index)] = lane.id;
+      if (lane.index < 0 || static_cast<std::size_t>(lane.index) >= lane_count)
+        err(l, field + "/@index", "lane index '" + std::string(l.attribute("index").value()) + "' is outside 0.." +
+                                     std::to_string(lane_count - 1) + " (the edge has " + std::to_string(lane_count) +
+                                     (lane_count == 1 ? " lane)" : " lanes)"));
+      else if (!edge.lanes[static_cast<std::size_t>(lane.index)].empty())
+        err(l, field + "/@index", "lane index " + std::to_string(lane.index) + " is also lane '" +
+                                     edge.lanes[static_cast<std::size_t>(lane.index)] + "' of the edge");
+      else edge.lanes[static_cast<std::size_t>(lane.index)] = lane.id;
       out.lanes[lane.id] = std::move(lane);
     }
     out.edges[edge.id] = std::move(edge);
