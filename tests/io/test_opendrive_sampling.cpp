@@ -19,8 +19,8 @@ using cf::io::odr::Geometry;
 using cf::io::odr::GeometryKind;
 using cf::io::odr::PlanView;
 
-// A plan view of `n` random geometries: lines, arcs and spirals (curvatures up to 0.3 1/m, some up to the
-// reader's bound of one full turn per 10 m), with a poly3 and a paramPoly3 now and then.
+// A plan view of `n` random geometries: lines, arcs and spirals (curvatures up to 0.3 1/m, some to 1.2 1/m: up to
+// the reader's bound of one full turn per 10 m and beyond), with a poly3 and a paramPoly3 now and then.
 PlanView random_plan_view(std::mt19937& rng, int n) {
   std::uniform_real_distribution<double> len(0.5, 150.0), k(-0.3, 0.3), tight(-1.2, 1.2), pos(-500.0, 500.0),
       hdg(-3.2, 3.2), coef(-0.01, 0.01);
