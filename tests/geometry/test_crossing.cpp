@@ -20,6 +20,19 @@ Rollout northbound(double speed_mps, double len = 4.0, double wid = 2.0, double 
                            {speed_mps, speed_mps}, len, wid, 0.0);
 }
 
+/// polyline_contact's minimum distance and first state within w equal the per-state brute force over the line.
+void expect_distances_match_brute_force(const PolylineContact& pc, const Rollout& r, const Polyline2& line, double w) {
+  double min_d = std::numeric_limits<double>::infinity();
+  std::optional<std::int64_t> first_within;
+  for (const auto& s : r.states) {
+    const double d = distance(s.box, line);
+    min_d = std::min(min_d, d);
+    if (!first_within && d <= w) first_within = s.t_us;
+  }
+  ASSERT_EQ(pc.min_distance_m, min_d);
+  ASSERT_EQ(pc.first_within_us, first_within);
+}
+
 TEST(Crossing, FirstContactBetweenDenseStates) {
   const Polyline2 stop_line{{-10, 5}, {10, 5}};
   // Front at 2 + 7 t reaches y = 5 at t = 3/7 s = 428.57 ms: first 1 ms grid time is 429 ms.
@@ -192,15 +205,9 @@ TEST(CrossingProperty, IndexedPolylineMatchesPlainDefinitions) {
     }
     const double w = rng.uniform(0.0, 3.0);
     const PolylineContact pc = polyline_contact(r, ix, w);
-    double min_d = std::numeric_limits<double>::infinity();
-    std::optional<std::int64_t> first_within;
-    for (const auto& s : r.states) {
-      const double d = distance(s.box, line);
-      min_d = std::min(min_d, d);
-      if (!first_within && d <= w) first_within = s.t_us;
-    }
-    ASSERT_EQ(pc.min_distance_m, min_d);
-    ASSERT_EQ(pc.first_within_us, first_within);
+    expect_distances_match_brute_force(pc, r, line, w);
+    if (::testing::Test::HasFatalFailure()) return;
+    const std::optional<std::int64_t> first_within = pc.first_within_us;
     if (first_within) ++within;
     ASSERT_EQ(pc.start_left, side_of(line, r.states.front().box.center) > 0.0);
     ASSERT_EQ(pc.centre_crossed, (side_of(line, r.states.back().box.center) > 0.0) != pc.start_left);
@@ -267,15 +274,8 @@ TEST(CrossingProperty, IndexedPolylineOnLongFinelySampledLinesMatchesPlainDefini
     }
     const double w = rng.uniform(0.0, 3.0);
     const PolylineContact pc = polyline_contact(r, ix, w);
-    double min_d = std::numeric_limits<double>::infinity();
-    std::optional<std::int64_t> first_within;
-    for (const auto& s : r.states) {
-      const double d = distance(s.box, line);
-      min_d = std::min(min_d, d);
-      if (!first_within && d <= w) first_within = s.t_us;
-    }
-    ASSERT_EQ(pc.min_distance_m, min_d);
-    ASSERT_EQ(pc.first_within_us, first_within);
+    expect_distances_match_brute_force(pc, r, line, w);
+    if (::testing::Test::HasFatalFailure()) return;
     ASSERT_EQ(pc.first_contact_us, reference_first_contact(r, line));
     contacts += pc.first_contact_us.has_value();
   }
