@@ -8,6 +8,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -424,7 +425,12 @@ class Checker {
       error(ptr + "/" + key, std::string("expected integer, got ") + type_name(*m));
       return std::nullopt;
     }
-    return m->get<int>();
+    if (m->is_number_unsigned() ? m->get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)
+                                : (m->get<std::int64_t>() < INT_MIN || m->get<std::int64_t>() > INT_MAX)) {
+      error(ptr + "/" + key, "integer out of range: " + m->dump());
+      return std::nullopt;
+    }
+    return static_cast<int>(m->get<std::int64_t>());
   }
   std::optional<bool> boolean(const json& obj, const std::string& ptr, const char* key, bool required) {
     const json* m = member(obj, ptr, key, required);

@@ -1,6 +1,7 @@
 // SHA-256, the OpenDRIVE network summary and the converted-map cache (JSON, exact doubles).
 #include <array>
 #include <chrono>
+#include <climits>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include "cf/base/atomic_file.hpp"
 #include "cf/base/output_lock.hpp"
 #include "cf/base/sha256.hpp"
+#include "cf/io/json_locator.hpp"
 #include "cf/io/opendrive_cache.hpp"
 
 namespace cf::io {
@@ -269,18 +271,46 @@ json summary_to_json(const OpenDriveSummary& s) {
           {"geometries_by_type", s.geometries_by_type}};
 }
 
-OpenDriveSummary summary_from_json(const json& j) {
+/// A summary count: a JSON integer in [0, INT_MAX]. A float or an out-of-range number is an error naming the
+/// member (json's get<int> would convert it with undefined behaviour).
+int count_from_json(const json& j) {
+  if (!j.is_number_integer()) throw std::runtime_error("expected a non-negative integer, got " + j.dump());
+  if (j.is_number_unsigned() ? j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)
+                             : (j.get<std::int64_t>() < 0 || j.get<std::int64_t>() > INT_MAX))
+    throw std::runtime_error("count out of range: " + j.dump());
+  return static_cast<int>(j.get<std::int64_t>());
+}
+
+int count_member(const json& j, const char* key, std::string& where) {
+  where = "/summary/" + std::string(key);
+  return count_from_json(j.at(key));
+}
+
+std::map<std::string, int> counts_member(const json& j, const char* key, std::string& where) {
+  where = "/summary/" + std::string(key);
+  const json& o = j.at(key);
+  if (!o.is_object()) throw std::runtime_error("expected an object of counts, got " + std::string(o.type_name()));
+  std::map<std::string, int> out;
+  for (const auto& [k, v] : o.items()) {
+    where = "/summary/" + std::string(key) + "/" + json_pointer_escape(k);
+    out[k] = count_from_json(v);
+  }
+  return out;
+}
+
+OpenDriveSummary summary_from_json(const json& j, std::string& where) {
+  if (!j.is_object()) throw std::runtime_error("expected an object");
   OpenDriveSummary s;
-  s.roads = j.at("roads").get<int>();
-  s.connecting_roads = j.at("connecting_roads").get<int>();
-  s.junctions = j.at("junctions").get<int>();
-  s.lane_sections = j.at("lane_sections").get<int>();
-  s.lanes_by_type = j.at("lanes_by_type").get<std::map<std::string, int>>();
-  s.signals_by_type = j.at("signals_by_type").get<std::map<std::string, int>>();
-  s.signal_references = j.at("signal_references").get<int>();
-  s.crosswalks = j.at("crosswalks").get<int>();
-  s.stop_line_objects = j.at("stop_line_objects").get<int>();
-  s.geometries_by_type = j.at("geometries_by_type").get<std::map<std::string, int>>();
+  s.roads = count_member(j, "roads", where);
+  s.connecting_roads = count_member(j, "connecting_roads", where);
+  s.junctions = count_member(j, "junctions", where);
+  s.lane_sections = count_member(j, "lane_sections", where);
+  s.lanes_by_type = counts_member(j, "lanes_by_type", where);
+  s.signals_by_type = counts_member(j, "signals_by_type", where);
+  s.signal_references = count_member(j, "signal_references", where);
+  s.crosswalks = count_member(j, "crosswalks", where);
+  s.stop_line_objects = count_member(j, "stop_line_objects", where);
+  s.geometries_by_type = counts_member(j, "geometries_by_type", where);
   return s;
 }
 
@@ -441,7 +471,9 @@ cf::Result<ConvertedMap> parse_map_cache(const std::string& text, const std::str
   std::string where;
   try {
     where = "/format";
-    if (!j.is_object() || j.value("format", "") != kFormat || j.value("version", 0) != kVersion)
+    // Compared as JSON values: value<int>() of a float version (1e123) would be undefined behaviour.
+    if (!j.is_object() || !j.contains("format") || j["format"] != kFormat || !j.contains("version") ||
+        j["version"] != kVersion)
       throw std::runtime_error(std::string("not a ") + kFormat + " version " + std::to_string(kVersion) + " document");
     where = "/options";
     if (j.at("options") != options_to_json(options)) throw std::runtime_error("made with other conversion options");
@@ -449,7 +481,7 @@ cf::Result<ConvertedMap> parse_map_cache(const std::string& text, const std::str
     where = "/sha256";
     m.sha256 = j.at("sha256").get<std::string>();
     where = "/summary";
-    m.summary = summary_from_json(j.at("summary"));
+    m.summary = summary_from_json(j.at("summary"), where);
     where = "/map";
     if (nl == std::string::npos) throw std::runtime_error("no map payload");
     In in(std::string_view(text).substr(nl + 1), where);

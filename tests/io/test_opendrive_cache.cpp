@@ -1,5 +1,6 @@
 // SHA-256 and the converted-map cache: a hit reproduces the map exactly, a changed file misses.
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -218,6 +219,51 @@ TEST_F(MapCache, ADamagedCountIsAnErrorNotAHugeAllocation) {
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.diagnostics()[0].field, "/map/lanes");
   EXPECT_NE(r.diagnostics()[0].message.find("bad length"), std::string::npos) << r.diagnostics()[0].message;
+}
+
+// fuzz_map_cache finding (CI, session 8): a summary count written as a float (1.33333e+123) reached
+// json's get<int>, undefined behaviour (UBSan: "outside the range of representable values of type 'int'").
+// Every count of the header is now checked to be an integer in [0, INT_MAX], and so is the version.
+TEST_F(MapCache, ANonIntegerOrOutOfRangeHeaderCountIsALocatedError) {
+  const cf::io::OpenDriveOptions opt;
+  auto first = cf::io::load_opendrive_cached(xodr_, opt, (dir_ / "cache").string());
+  ASSERT_TRUE(first.ok());
+  const std::string doc = slurp(first->cache_file);
+  const std::size_t nl = doc.find('\n');
+  // Ordered as written: the cache compares its \"options\" member in order.
+  const auto header = nlohmann::ordered_json::parse(doc.substr(0, nl));
+  ASSERT_TRUE(header.at("summary").at("lanes_by_type").contains("driving"));
+  const struct {
+    const char* pointer;
+    nlohmann::ordered_json value;
+    const char* field;
+  } cases[] = {
+      {"/summary/roads", 1.33333e+123, "/summary/roads"},
+      {"/summary/junctions", 2.5, "/summary/junctions"},
+      {"/summary/crosswalks", -1, "/summary/crosswalks"},
+      {"/summary/lane_sections", std::uint64_t{1} << 40, "/summary/lane_sections"},
+      {"/summary/lanes_by_type/driving", 1e300, "/summary/lanes_by_type/driving"},
+      {"/summary/signals_by_type", nlohmann::ordered_json::array(), "/summary/signals_by_type"},
+      {"/summary", 7, "/summary"},
+      {"/version", 1.33333e+123, "/format"},
+  };
+  for (const auto& c : cases) {
+    auto h = header;
+    h[nlohmann::ordered_json::json_pointer(c.pointer)] = c.value;
+    const auto r = cf::io::parse_map_cache(h.dump() + doc.substr(nl), "e.cfmap", opt);
+    ASSERT_FALSE(r.ok()) << c.pointer;
+    EXPECT_EQ(r.diagnostics()[0].file, "e.cfmap");
+    EXPECT_EQ(r.diagnostics()[0].field, c.field) << c.pointer << ": " << r.diagnostics()[0].message;
+  }
+  // The untouched header still parses (the cases above fail for their one change).
+  EXPECT_TRUE(cf::io::parse_map_cache(doc, "e.cfmap", opt).ok());
+  std::ifstream in(std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_map_cache/summary_count_float.cfmap", std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  ASSERT_FALSE(ss.str().empty());
+  const auto r = cf::io::parse_map_cache(ss.str(), "f.cfmap", opt);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.diagnostics()[0].field, "/summary/roads") << r.diagnostics()[0].message;
 }
 
 TEST_F(MapCache, TheWriterRemovesStaleTemporariesAndLeavesNothingElse) {
