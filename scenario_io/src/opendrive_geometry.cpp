@@ -63,14 +63,31 @@ RefPoint spiral_point(const Geometry& g, double ds, const Eigen::Vector2d& offse
   return r;
 }
 
+double poly3_slope(const Geometry& g, double u) { return g.b + u * (2.0 * g.c + 3.0 * g.d * u); }
+double poly3_speed(const Geometry& g, double u) {
+  const double dv = poly3_slope(g, u);
+  return std::sqrt(1.0 + dv * dv);
+}
+
+/// Arc length of a poly3 from u = 0 to u >= 0: the table's entry at or below u plus panels of at most
+/// kPoly3ArcStepM over the rest (without a table, from u = 0).
+double poly3_arc(const Geometry& g, double u) {
+  if (u <= 0.0) return 0.0;
+  std::size_t k = 0;
+  if (!g.poly3_arc_m.empty())
+    k = std::min(g.poly3_arc_m.size() - 1, static_cast<std::size_t>(std::floor(u / kPoly3ArcStepM)));
+  const double u0 = static_cast<double>(k) * kPoly3ArcStepM;
+  const double base = g.poly3_arc_m.empty() ? 0.0 : g.poly3_arc_m[k];
+  if (u <= u0) return base;
+  const int panels = std::max(1, static_cast<int>(std::ceil((u - u0) / kPoly3ArcStepM)));
+  return base + integrate([&](double x) { return poly3_speed(g, x); }, u0, u, panels);
+}
+
 RefPoint eval_poly3(const Geometry& g, double ds) {
-  auto dv = [&](double u) { return g.b + u * (2.0 * g.c + 3.0 * g.d * u); };
+  auto dv = [&](double u) { return poly3_slope(g, u); };
   auto ddv = [&](double u) { return 2.0 * g.c + 6.0 * g.d * u; };
-  auto speed = [&](double u) { return std::sqrt(1.0 + dv(u) * dv(u)); };
-  auto arc = [&](double u) {
-    if (u <= 0.0) return 0.0;
-    return integrate(speed, 0.0, u, std::max(1, static_cast<int>(std::ceil(u / 2.0))));
-  };
+  auto speed = [&](double u) { return poly3_speed(g, u); };
+  auto arc = [&](double u) { return poly3_arc(g, u); };
   // Newton on arc(u) = ds; arc is increasing with derivative >= 1, so u <= ds and the iteration converges.
   double u = ds;
   for (int it = 0; it < 50; ++it) {
@@ -107,6 +124,20 @@ RefPoint eval_param_poly3(const Geometry& g, double ds) {
 }
 
 }  // namespace
+
+void prepare(Geometry& g) {
+  g.poly3_arc_m.clear();
+  if (g.kind != GeometryKind::kPoly3 || !(g.length_m > 0.0)) return;
+  // u <= ds <= length (the arc length grows at least as fast as u), so entries up to u = length suffice.
+  const auto n = static_cast<std::size_t>(std::floor(g.length_m / kPoly3ArcStepM)) + 1;
+  g.poly3_arc_m.resize(n);
+  g.poly3_arc_m[0] = 0.0;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double u0 = static_cast<double>(k - 1) * kPoly3ArcStepM;
+    g.poly3_arc_m[k] = g.poly3_arc_m[k - 1] +
+                       integrate([&](double x) { return poly3_speed(g, x); }, u0, u0 + kPoly3ArcStepM, 1);
+  }
+}
 
 RefPoint evaluate(const Geometry& g, double ds_m) {
   const double ds = std::clamp(ds_m, 0.0, g.length_m);

@@ -509,7 +509,8 @@ void Parser::parse_plan_view(const pugi::xml_node& pv, const std::string& path, 
     }
     if (!ok) continue;
     check_turn(kind, kp, g);
-    road.plan_view.geometries.push_back(g);
+    odr::prepare(g);
+    road.plan_view.geometries.push_back(std::move(g));
   }
   if (idx == 0) error(pv, path, "<planView> has no <geometry>");
   std::stable_sort(road.plan_view.geometries.begin(), road.plan_view.geometries.end(),

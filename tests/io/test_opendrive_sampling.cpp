@@ -62,6 +62,7 @@ PlanView random_plan_view(std::mt19937& rng, int n) {
         g.curv_end_1pm = k(rng);
         break;
     }
+    cf::io::odr::prepare(g);  // as the reader does: a poly3 evaluates from its arc-length table
     pv.geometries.push_back(g);
     s += g.length_m;
   }
@@ -105,6 +106,58 @@ TEST(OpenDriveGeometry, EvaluateSortedMatchesPointwiseEvaluation) {
   }
   EXPECT_GT(spiral_points, 10000);  // the property was exercised on spirals, not only on closed forms
   RecordProperty("worst_position_difference_m", std::to_string(worst));
+}
+
+// A poly3's arc-length table (prepare) against the brute force it replaces, integrating from u = 0 at every
+// evaluation (an unprepared copy): long and short, gentle and steep, positions to 1e-9 m, heading and
+// curvature to rounding. The 8 km case also against the parabola's closed-form arc length.
+TEST(OpenDriveGeometry, Poly3ArcLengthTableMatchesIntegrationFromTheStart) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> len(0.1, 3000.0), coef(-0.01, 0.01), ds01(0.0, 1.0);
+  double worst = 0.0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Geometry raw;
+    raw.kind = GeometryKind::kPoly3;
+    raw.hdg_rad = 0.3 * trial;
+    raw.length_m = trial == 0 ? 8000.0 : len(rng);
+    raw.a = coef(rng), raw.b = 10.0 * coef(rng), raw.c = trial == 0 ? 1e-4 : 0.1 * coef(rng);
+    raw.d = trial == 0 ? 0.0 : 1e-4 * coef(rng);
+    Geometry prepared = raw;
+    cf::io::odr::prepare(prepared);
+    ASSERT_EQ(prepared.poly3_arc_m.size(), static_cast<std::size_t>(raw.length_m / 2.0) + 1);
+    ASSERT_TRUE(raw.poly3_arc_m.empty());
+    std::vector<double> ds = {0.0, raw.length_m, 2.0, std::min(raw.length_m, 4.0)};
+    for (int i = 0; i < 60; ++i) ds.push_back(ds01(rng) * raw.length_m);
+    for (const double d : ds) {
+      const auto a = cf::io::odr::evaluate(prepared, d);
+      const auto b = cf::io::odr::evaluate(raw, d);
+      const double e = (a.pose.position - b.pose.position).norm();
+      worst = std::max(worst, e);
+      ASSERT_LE(e, 1e-9) << "trial " << trial << " length " << raw.length_m << " ds " << d;
+      ASSERT_NEAR(a.pose.yaw_rad, b.pose.yaw_rad, 1e-12);
+      ASSERT_NEAR(a.curvature_1pm, b.curvature_1pm, 1e-12);
+    }
+  }
+  // v = c u^2 over 8 km: s(u) = u/2 sqrt(1 + 4c^2u^2) + asinh(2cu) / (4c); the point at s is (u, c u^2).
+  Geometry g;
+  g.kind = GeometryKind::kPoly3;
+  g.length_m = 8000.0;
+  g.c = 1e-4;
+  cf::io::odr::prepare(g);
+  for (const double u : {1.0, 999.0, 2500.5, 4000.0}) {
+    const double s = u / 2 * std::sqrt(1 + 4 * g.c * g.c * u * u) + std::asinh(2 * g.c * u) / (4 * g.c);
+    const auto r = cf::io::odr::evaluate(g, s);
+    EXPECT_NEAR((r.pose.position - Eigen::Vector2d(u, g.c * u * u)).norm(), 0.0, 1e-6) << "u=" << u;
+  }
+  // Other kinds carry no table.
+  Geometry spiral;
+  spiral.kind = GeometryKind::kSpiral;
+  spiral.length_m = 100.0;
+  cf::io::odr::prepare(spiral);
+  EXPECT_TRUE(spiral.poly3_arc_m.empty());
+  std::ostringstream w;
+  w << std::scientific << worst;
+  RecordProperty("worst_position_difference_m", w.str());
 }
 
 TEST(OpenDriveGeometry, EvaluateSortedRestartsWhenSGoesBack) {

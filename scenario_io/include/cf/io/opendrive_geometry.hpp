@@ -27,6 +27,9 @@ struct Geometry {
   double curv_end_1pm = 0.0;
   // poly3 (deprecated): local v = a + b u + c u^2 + d u^3, u along hdg
   double a = 0.0, b = 0.0, c = 0.0, d = 0.0;
+  /// poly3: arc length (m) from u = 0 to u = k * kPoly3ArcStepM, k = 0, 1, ... (prepare_poly3). Empty: the
+  /// arc length is integrated from u = 0 at every evaluation (the same numbers, quadratic on a long road).
+  std::vector<double> poly3_arc_m;
   // paramPoly3: u(p) = aU + bU p + cU p^2 + dU p^3, v(p) likewise
   double au = 0.0, bu = 0.0, cu = 0.0, du = 0.0;
   double av = 0.0, bv = 0.0, cv = 0.0, dv = 0.0;
@@ -41,9 +44,18 @@ struct RefPoint {
   double speed = 1.0;
 };
 
+/// Spacing in u of a poly3's arc-length table: one Gauss-Legendre panel per entry, the panel width the
+/// pointwise evaluation uses.
+inline constexpr double kPoly3ArcStepM = 2.0;
+
+/// Fills a poly3's arc-length table (`poly3_arc_m`, about 4 bytes per metre of road) so that each evaluation
+/// integrates at most one panel from the nearest entry: linear conversion of a long poly3. A no-op for the
+/// other kinds. The reader calls it for every geometry it reads.
+void prepare(Geometry& g);
+
 /// Evaluates `g` at ds = s - g.s0_m (clamped to [0, length]). Spirals are integrated numerically with
 /// composite Gauss-Legendre quadrature (error far below 1e-9 m for road-sized segments); poly3 inverts its
-/// arc length with Newton's method on the same quadrature.
+/// arc length with Newton's method on the same quadrature (from the nearest entry of its table, `prepare`).
 RefPoint evaluate(const Geometry& g, double ds_m);
 
 /// Curvature and speed of a geometry at one ds, as `evaluate` gives them (bit for bit), without a spiral's
