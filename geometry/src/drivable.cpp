@@ -60,8 +60,13 @@ struct DrivableArea::Impl {
 
   const std::vector<Segment>& segs() const { return tree.segments(); }
 
-  int col(double x) const { return std::clamp(static_cast<int>(std::floor((x - origin.x()) / cell_m)), 0, nx - 1); }
-  int row(double y) const { return std::clamp(static_cast<int>(std::floor((y - origin.y()) / cell_m)), 0, ny - 1); }
+  // Clamped as doubles, then converted: a query far off the map (x = 1e20) is the border cell, and the
+  // conversion of an out-of-range double to int (undefined behaviour) never happens.
+  static int cell_of(double offset, double cell, int n) {
+    return static_cast<int>(std::clamp(std::floor(offset / cell), 0.0, static_cast<double>(n - 1)));
+  }
+  int col(double x) const { return cell_of(x - origin.x(), cell_m, nx); }
+  int row(double y) const { return cell_of(y - origin.y(), cell_m, ny); }
 
   void build() {
     std::vector<Segment> all_segs;

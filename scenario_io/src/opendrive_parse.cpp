@@ -108,6 +108,17 @@ namespace {
 using odr::ContactPoint;
 
 constexpr std::size_t kMaxErrors = 100;
+/// The longest road or geometry accepted (1,000 km): longer is a damaged number, not a road (a 60-byte
+/// `length="1e12"` would otherwise be sampled for hours). Within it every loop of the conversion is bounded
+/// (at most 2e7 sample steps per lane section at the 0.05 m minimum step).
+constexpr double kMaxRoadLengthM = 1e6;
+
+std::string too_long(const char* what, double length_m) {
+  std::ostringstream msg;
+  msg << "attribute 'length' (" << length_m << " m) is beyond any " << what << " (at most " << kMaxRoadLengthM
+      << " m)";
+  return msg.str();
+}
 
 class Parser {
  public:
@@ -370,6 +381,7 @@ void Parser::parse_road(const pugi::xml_node& rn) {
   const auto length = req_double(rn, "length", path);
   road.length_m = length.value_or(0.0);
   if (length && *length <= 0.0) error(rn, path, "attribute 'length' must be > 0");
+  if (length && *length > kMaxRoadLengthM) error(rn, path, too_long("road", *length));
   road.junction = rn.attribute("junction") ? rn.attribute("junction").value() : "-1";
   if (const pugi::xml_attribute rule = rn.attribute("rule")) {
     const std::string r = rule.value();
@@ -462,6 +474,10 @@ void Parser::parse_plan_view(const pugi::xml_node& pv, const std::string& path, 
     g.hdg_rad = *hdg;
     g.length_m = *len;
     if (*len < 0.0) error(gn, gp, "attribute 'length' must be >= 0");
+    if (*len > kMaxRoadLengthM) {
+      error(gn, gp, too_long("geometry", *len));
+      continue;
+    }
     pugi::xml_node kind;
     for (const pugi::xml_node& c : gn.children())
       if (c.type() == pugi::node_element && std::string(c.name()) != "userData") {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 #include "cf/geometry/error.hpp"
@@ -31,6 +32,25 @@ TEST(Drivable, OutsideClearanceIsMinusLargestExcursion) {
   EXPECT_NEAR(area.inset_clearance(OrientedBox{{13, 5}, 0, 1, 0.5}), -4.0, 1e-12);
   // Corner excursion beyond both edges.
   EXPECT_NEAR(area.inset_clearance(OrientedBox{{10, 10}, 0, 1, 1}), -std::sqrt(2.0), 1e-12);
+}
+
+// A box far off the map (1e20 m; found reading the grid's cell lookup for float-to-int casts): the cell index
+// is clamped before it is converted, so the query is defined and gives the excursion of the far box (its
+// nearest map point is a corner of the square, sqrt(2) 1e20 away up to the box's half-diagonal).
+TEST(Drivable, ABoxFarOffTheMapIsFarOutside) {
+  const DrivableArea area({PolygonWithHoles2{rect(0, 0, 10, 10), {}}});
+  for (const Eigen::Vector2d c : {Eigen::Vector2d(1e20, 5), Eigen::Vector2d(-1e20, 5), Eigen::Vector2d(5, 1e20),
+                                  Eigen::Vector2d(1e20, -1e20)}) {
+    const double v = area.inset_clearance(OrientedBox{c, 0, 1, 0.5});
+    double far = 0.0;  // the brute-force excursion of the box's farthest corner from the square
+    for (const double sx : {-1.0, 1.0})
+      for (const double sy : {-0.5, 0.5}) {
+        const Eigen::Vector2d p = c + Eigen::Vector2d(sx, sy);
+        const Eigen::Vector2d q(std::clamp(p.x(), 0.0, 10.0), std::clamp(p.y(), 0.0, 10.0));
+        far = std::max(far, (p - q).norm());
+      }
+    EXPECT_NEAR(v, -far, 1e-12 * far) << repr(c);
+  }
 }
 
 TEST(Drivable, HolesAndUnion) {

@@ -2,6 +2,8 @@
 // objects, errors, and the esmini sample maps.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -441,13 +443,15 @@ TEST(OpenDriveErrors, DeclaredRoadLengthMustMatchItsGeometries) {
     xml.replace(xml.find("length=\"10\" junction"), 11, std::string("length=\"") + len + "\"");
     auto r = cf::io::read_opendrive_string(xml, "len.xodr", OpenDriveOptions{});
     ASSERT_FALSE(r.ok()) << len;
-    ASSERT_FALSE(r.diagnostics().empty());
-    const auto& d = r.diagnostics()[0];
-    EXPECT_EQ(d.file, "len.xodr");
-    EXPECT_EQ(d.line, 2);  // the <road> element carrying the attribute
-    EXPECT_EQ(d.field, "/OpenDRIVE/road[@id='7']");
-    EXPECT_NE(d.message.find("disagrees with the sum of its <planView> geometry lengths (10 m)"), std::string::npos)
-        << d.message;
+    // 1e9 is also beyond any road (its own error, first); every case names the disagreement.
+    const auto it = std::find_if(r.diagnostics().begin(), r.diagnostics().end(), [](const cf::Diagnostic& x) {
+      return x.message.find("disagrees with the sum of its <planView> geometry lengths (10 m)") != std::string::npos;
+    });
+    ASSERT_NE(it, r.diagnostics().end()) << len << ": " << cf::format_diagnostic(r.diagnostics().front());
+    EXPECT_EQ(it->file, "len.xodr");
+    EXPECT_EQ(it->line, 2);  // the <road> element carrying the attribute
+    EXPECT_EQ(it->field, "/OpenDRIVE/road[@id='7']");
+    EXPECT_EQ(r.diagnostics().size(), std::string(len) == "1e9" ? 2u : 1u) << len;
   }
   // Within 1 m (maps round their lengths) it is accepted as declared.
   std::string xml = std::string(kRoadHead) + geom + kRoadTail;

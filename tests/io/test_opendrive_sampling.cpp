@@ -266,6 +266,32 @@ TEST(OpenDriveFuzzRegression, SpiralTurning241RadIsADeclaredSizeErrorNamingTheGe
       << d->message;
 }
 
+// A declared length beyond any road (found reading the readers for float-to-int casts, eighth session): a
+// road and its one poly3 of length 1e12 m ran for hours (the sampler's steps; the poly3's arc-length table
+// would need 4 TB; the last step's count overflowed int). Both the road and the geometry are errors naming
+// the line; 1,000 km is the bound, and a road at the bound converts (0.6-0.7 s Release for a line, a poly3
+// or a spiral).
+TEST(OpenDriveFuzzRegression, ALengthBeyondAnyRoadIsAnErrorNamingRoadAndGeometry) {
+  const std::string file = std::string(CF_TEST_DATA_DIR) + "/fuzz/fuzz_opendrive/road_length_1e12.xodr";
+  const auto r = cf::io::read_opendrive_file(file, OpenDriveOptions{});
+  ASSERT_FALSE(r.ok());
+  std::vector<std::pair<int, std::string>> got;
+  for (const auto& d : r.diagnostics())
+    if (d.message.find("is beyond any") != std::string::npos) got.emplace_back(d.line, d.field);
+  const std::vector<std::pair<int, std::string>> want = {{2, "/OpenDRIVE/road[@id='r']"},
+                                                         {3, "/OpenDRIVE/road[@id='r']/planView/geometry[0]"}};
+  EXPECT_EQ(got, want);
+  EXPECT_NE(r.diagnostics().front().message.find("attribute 'length' (1e+12 m) is beyond any road (at most 1e+06 m)"),
+            std::string::npos)
+      << r.diagnostics().front().message;
+  // At the bound: accepted, and the poly3 gets its table (500,001 entries).
+  std::string xml = read_text(file);
+  for (std::size_t k; (k = xml.find("1e12")) != std::string::npos;) xml.replace(k, 4, "1e6");
+  const auto ok = cf::io::read_opendrive_string(xml, "long.xodr", OpenDriveOptions{});
+  ASSERT_TRUE(ok.ok()) << cf::format_diagnostic(ok.diagnostics().front());
+  EXPECT_EQ(ok->roads.at("r").plan_view.geometries.at(0).poly3_arc_m.size(), 500001u);
+}
+
 // The same map with the spiral's curvStart just inside the bound (1.2 1/m: 37.2 rad over 60 m, bound 37.7)
 // converts, and its outer border lies within the chord tolerance of the pointwise reference line. The
 // sampler's step takes the border's curvature as k / max(0.2, 1 - k |t|), about k (1 + k |t|) on real roads;
