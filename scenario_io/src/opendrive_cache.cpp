@@ -386,7 +386,8 @@ std::optional<Diagnostic> write_map_cache(const std::string& entry, const std::s
 }
 
 constexpr const char* kFormat = "cfgen.mapcache";
-constexpr int kVersion = 3;  // 2: sealed ("self_sha256"); 3: spirals integrated in one pass, the turn check
+constexpr int kVersion = 4;  // 2: sealed ("self_sha256"); 3: spirals integrated in one pass, the turn check;
+                              // 4: the poly3 arc-length table, the 1,000 km length bound
                               // (an older entry may hold a map the reader now rejects: a miss)
 
 // The seal: the header's last member `"self_sha256":"<64 hex>"` is the SHA-256 of the whole entry (header,
