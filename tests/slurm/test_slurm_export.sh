@@ -45,13 +45,20 @@ cleanup() {
 trap cleanup EXIT
 fail() { echo "FAIL: $*"; exit 1; }
 
+# Two free local TCP ports, not fixed ones: another Slurm test on the machine (a second checkout's ctest) would
+# hold them, our slurmctld would die on "Address already in use" and the jobs would go to the other cluster.
+free_port() { python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])'; }
+ctld_port=$(free_port)
+slurmd_port=$(free_port)
+while [ "$slurmd_port" = "$ctld_port" ]; do slurmd_port=$(free_port); done
+
 mem_mb=$(awk '/MemTotal/ {print int($2 / 1024)}' /proc/meminfo)
 real_mb=$(( mem_mb < 2000 ? mem_mb / 2 : 2000 ))
 cat > "$D/slurm.conf" <<CONF
 ClusterName=cfci
 SlurmctldHost=localhost
-SlurmctldPort=16817
-SlurmdPort=16818
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 SlurmUser=root
 AuthType=auth/munge
 MailProg=/bin/true
@@ -89,7 +96,11 @@ fi
 /usr/sbin/slurmd -N localhost || fail "slurmd did not start"
 timeout 30 bash -c 'until [ "$(sinfo -h -o %T 2>/dev/null)" = idle ]; do sleep 0.2; done' ||
   fail "the node did not become idle within 30 s (sinfo: $(sinfo -h -o %T 2>&1))"
-echo "slurm up: $(sinfo -h -o '%P %T %c')"
+# Both daemons must be ours and alive (sinfo would also answer from another cluster on the same port).
+for p in "$D/slurmctld.pid" "$D/slurmd.pid"; do
+  [ -s "$p" ] && kill -0 "$(cat "$p")" 2>/dev/null || fail "$(basename "$p" .pid) is not running (see its log below)"
+done
+echo "slurm up (ports $ctld_port/$slurmd_port): $(sinfo -h -o '%P %T %c')"
 
 # The job: examples/slurm/generate_array.sbatch, with task 2 failing while FAIL_ONCE is set.
 cat > "$D/job.sh" <<JOB
