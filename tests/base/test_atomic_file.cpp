@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "cf/base/atomic_file.hpp"
 
@@ -15,10 +17,20 @@ std::string slurp(const fs::path& p) {
   ss << in.rdbuf();
   return ss.str();
 }
+/// The directories made here, removed when the process exits.
+struct Made {
+  std::vector<fs::path> dirs;
+  ~Made() {
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+};
 fs::path temp_dir(const std::string& name) {
+  static Made made;
   auto d = fs::temp_directory_path() / ("cf_atomic_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
+  made.dirs.push_back(d);
   return d;
 }
 }  // namespace

@@ -4,8 +4,10 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -54,10 +56,27 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// `name` inside a per-process scratch directory `<tmp>/<prefix>_<pid>` (created).
+/// The scratch directories this process made, removed when it exits (each test is its own process under
+/// ctest, so nothing piles up in TMPDIR); CF_KEEP_TEST_SCRATCH=1 keeps them to look at. Forked children leave
+/// with _exit and remove nothing.
+struct ScratchRegistry {
+  std::set<std::filesystem::path> dirs;
+  ~ScratchRegistry() {
+    if (const char* keep = std::getenv("CF_KEEP_TEST_SCRATCH"); keep && std::string(keep) == "1") return;
+    std::error_code ec;
+    for (const auto& d : dirs) std::filesystem::remove_all(d, ec);
+  }
+};
+inline ScratchRegistry& scratch_registry() {
+  static ScratchRegistry r;
+  return r;
+}
+
+/// `name` inside a per-process scratch directory `<tmp>/<prefix>_<pid>` (created; removed at exit).
 inline std::filesystem::path scratch(const std::string& prefix, const std::string& name) {
   auto d = std::filesystem::temp_directory_path() / (prefix + "_" + std::to_string(::getpid()));
   std::filesystem::create_directories(d);
+  scratch_registry().dirs.insert(d);
   return d / name;
 }
 
