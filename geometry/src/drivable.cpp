@@ -316,19 +316,24 @@ double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const
   // Exact nearest boundary distance: the minimum of the box-frame segment-rectangle distance over every
   // segment the tree cannot rule out (the world AABB distance is a lower bound of it, up to rounding far
   // below the slack).
+  // With a positive floor only a distance below it is wanted: segments that cannot come nearer than
+  // min(d_min, floor) are skipped, so d_min is exact when it is below the floor and otherwise some value
+  // >= floor (> 0, so every test of d_min below takes the same branch as with the exact distance, and a box
+  // found inside returns a value >= floor, as the contract allows).
+  const double cap = floor > 0.0 ? floor : kInf;
   double d2_min = kInf, d_min = kInf;
   const double slack = std::max(a.slack_m, slack_at(std::max(std::abs(box.center.x()), std::abs(box.center.y())) + hl + hw));
   a.tree.minimum([&](const detail::Aabb& b) { return q.distance2(b); },
                  [&](const Segment& s) {
                    const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
                    const Eigen::Vector2d la(ra.dot(ax), ra.dot(ay)), lb(rb.dot(ax), rb.dot(ay));
-                   const double lim = d_min + slack;
-                   if (detail::local_segment_bbox_rect_distance2(la, lb, hl, hw) > lim * lim) return d_min;
+                   const double lim = std::min(d_min, cap) + slack;
+                   if (detail::local_segment_bbox_rect_distance2(la, lb, hl, hw) > lim * lim) return std::min(d_min, cap);
                    const double d2 = detail::local_segment_rect_distance2(la, lb, hl, hw);
                    if (d2 < d2_min) d2_min = d2, d_min = std::sqrt(d2);
-                   return d_min;
+                   return std::min(d_min, cap);
                  },
-                 slack);
+                 slack, cap);
   auto in_box = [&](const Eigen::Vector2d& p) {
     const Eigen::Vector2d r = p - box.center;
     return std::abs(r.dot(ax)) <= hl && std::abs(r.dot(ay)) <= hw;

@@ -525,6 +525,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   // Pedestrian / cyclist conflict zones.
   c.build_crosswalk_zones(scene, t);
   c.build_swept_path_zones(scene, t);
+  c.build_sample_rows();
   return c;
 }
 
@@ -572,6 +573,26 @@ void SceneContext::build_crosswalk_zones(const cf::scene::Scene& scene, const Th
       z.t_to_us = static_cast<std::int64_t>(k_last) * ro.substep_us + time_buffer_us;
       vru_zones_.push_back(std::move(z));
     }
+  }
+}
+
+void SceneContext::build_sample_rows() {
+  std::size_t n = 0;
+  for (const auto& tr : tracks_) n = std::max(n, tr.boxes.size());
+  const std::size_t per = static_cast<std::size_t>(sample_us_ / substep_us_);
+  for (std::size_t k = 0; k < n; k += per) {
+    AgentSampleRow row;
+    for (auto* v : {&row.cx, &row.cy, &row.vx, &row.vy, &row.radius}) v->reserve(tracks_.size());
+    for (const auto& tr : tracks_) {
+      const OrientedBox& b = tr.boxes[std::min(k, tr.boxes.size() - 1)];
+      const Eigen::Vector2d& v = tr.velocity_mps[std::min(k, tr.velocity_mps.size() - 1)];
+      row.cx.push_back(b.center.x());
+      row.cy.push_back(b.center.y());
+      row.vx.push_back(v.x());
+      row.vy.push_back(v.y());
+      row.radius.push_back(std::hypot(b.half_length_m, b.half_width_m));
+    }
+    sample_rows_.push_back(std::move(row));
   }
 }
 

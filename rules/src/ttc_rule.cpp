@@ -64,25 +64,18 @@ class TtcRule final : public Rule {
     }
     const bool ego_in_no_lane = origin.empty();
 
-    // Bounding radius per agent, memoised on the box extents (hypot is costly and the extents of a track
-    // are normally constant).
-    struct Radius {
-      double hl = -1.0, hw = -1.0, r = 0.0;
-    };
-    std::vector<Radius> radius(geo.agents().size());
-    auto radius_of = [&](std::size_t i, const OrientedBox& b) {
-      Radius& c = radius[i];
-      if (!(c.hl == b.half_length_m && c.hw == b.half_width_m)) c = {b.half_length_m, b.half_width_m, std::hypot(b.half_length_m, b.half_width_m)};
-      return c.r;
-    };
     double best = detail::kInf;
     int best_agent = -1;
     std::optional<std::int64_t> first;
-    // Each agent's track for this candidate (its reactive one where it has one), looked up once.
-    std::vector<const cf::geometry::BoxTrack*> tracks(geo.agents().size());
-    for (std::size_t i = 0; i < tracks.size(); ++i) {
+    // Each agent's track for this candidate (its reactive one where it has one), looked up once. The others are
+    // read from the scene's table of agent sample states (the same values as their tracks give).
+    const std::size_t n_agents = geo.agents().size();
+    std::vector<const cf::geometry::BoxTrack*> tracks(n_agents);
+    std::vector<char> reactive(n_agents, 0);
+    for (std::size_t i = 0; i < n_agents; ++i) {
       const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(i) : nullptr;
       tracks[i] = rt ? &rt->track : &geo.agent_track(i);
+      reactive[i] = rt != nullptr;
     }
     for (const auto& s : states) {
       if (s.t_us % geo.sample_us() != 0) continue;
@@ -93,22 +86,36 @@ class TtcRule final : public Rule {
       const Eigen::Vector2d ve = s.speed_mps * ex;
       const double re = std::hypot(e.half_length_m, e.half_width_m);
       const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
-      for (std::size_t i = 0; i < geo.agents().size(); ++i) {
-        const auto& track = *tracks[i];
-        const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
-        const Eigen::Vector2d vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
-        const Eigen::Vector2d rel = b.center - e.center;
+      const AgentSampleRow* row = geo.agent_sample_row(k);
+      for (std::size_t i = 0; i < n_agents; ++i) {
+        // The agent's centre, velocity and bounding radius at k: from the table, else (a reactive track, or k
+        // outside the table) from its track.
+        Eigen::Vector2d cb, vb;
+        double rb;
+        if (row != nullptr && !reactive[i]) {
+          cb = {row->cx[i], row->cy[i]};
+          vb = {row->vx[i], row->vy[i]};
+          rb = row->radius[i];
+        } else {
+          const auto& track = *tracks[i];
+          const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
+          cb = b.center;
+          vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
+          rb = std::hypot(b.half_length_m, b.half_width_m);
+        }
+        const Eigen::Vector2d rel = cb - e.center;
         // Cheap broad phase first (the tests only skip the agent, so their order does not matter). The relative
         // centre moves along the segment rel + [0, horizon] (vb - ve): where the segment's bounding box misses the
         // square of half side re + rb by more than any rounding, so does the segment the disk, and the closest
         // approach exceeds re + rb (the test after it would skip the agent too).
-        const double rb = radius_of(i, b);
         const Eigen::Vector2d end = rel + tc.projection_horizon_s * (vb - ve);
         const double reach = (re + rb) * (1.0 + 1e-9) + 1e-9;
         if (std::min(rel.x(), end.x()) > reach || std::max(rel.x(), end.x()) < -reach ||
             std::min(rel.y(), end.y()) > reach || std::max(rel.y(), end.y()) < -reach)
           continue;
         if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) continue;
+        const auto& track = *tracks[i];
+        const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
         if (rel.dot(ex) < 0) {  // behind the ego: skip when in the ego's own lane
           bool in_own = false;
           if (ego_in_no_lane) {

@@ -238,6 +238,34 @@ TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
   EXPECT_GT(floored, 80);
 }
 
+// Property: a positive floor (the drivable-area rule passes the minimum so far) skips the boundary segments that
+// cannot come nearer than it; boxes inside get their exact clearance (the same double as without a floor) when
+// it is below the floor and a value >= floor otherwise, and boxes poking out the same value as without one.
+TEST(DrivableProperty, PositiveFloorKeepsTheClearanceBelowItBitForBit) {
+  const std::vector<PolygonWithHoles2> polys = corridor_with_island(120);
+  const DrivableArea area(polys);
+  test::Rng rng(0x5eed0405);
+  int exact = 0, floored = 0, outside = 0;
+  for (int c = 0; c < 600; ++c) {
+    const OrientedBox b = test::random_box(rng, {-5, 105, -9, 9, -0.6, 0.6, 0.3, 2.5, 0.3, 1.2});
+    const double full = area.inset_clearance(b);
+    const double floor = full > 0 ? full * rng.uniform(0.3, 1.7) : rng.uniform(1e-9, 3.0);
+    SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor));
+    const double v = area.inset_clearance(b, floor);
+    if (full < floor) {
+      (full > 0 ? exact : outside)++;
+      EXPECT_EQ(v, full);
+    } else {
+      ++floored;
+      EXPECT_GE(v, floor);
+    }
+    EXPECT_EQ(std::min(v, floor), std::min(full, floor));  // what a running minimum sees
+  }
+  EXPECT_GT(exact, 50);
+  EXPECT_GT(floored, 50);
+  EXPECT_GT(outside, 40);
+}
+
 // A large star-shaped polygon (radius 50..80 m around the origin, `n` vertices, a random radius each) with a
 // square hole: fine, spiky boundaries of the kind the issue-17 indexes are for.
 std::vector<PolygonWithHoles2> random_star(test::Rng& rng, int n) {

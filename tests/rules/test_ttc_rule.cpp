@@ -93,5 +93,60 @@ TEST(TtcProperty, MeasuredEqualsTheBruteForceMinimum) {
   EXPECT_GT(finite, 40);  // predicted collisions occur (the broad phases are exercised on both sides)
 }
 
+// The scene's table of agent sample states (SceneContext::agent_sample_row, read by safety.ttc) holds, bit for
+// bit, what the tracks give at every sample time, with the clamp at the end of shorter tracks; no row elsewhere.
+TEST(TtcProperty, AgentSampleRowsEqualTheTracks) {
+  std::mt19937 rng(0x5eed1409);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  Thresholds t;
+  Scene s;
+  s.id = "rows";
+  s.ego.footprint = {4.8, 2.0, 1.0};
+  cf::scene::EgoState st;
+  st.pose = Pose2{Eigen::Vector2d::Zero(), 0.0};
+  st.speed_mps = 5.0;
+  s.ego.history.push_back(st);
+  for (int i = 0; i < 12; ++i) {  // wandering agents of random sizes, logs of random length (clamped tracks)
+    Agent a;
+    a.id = "a" + std::to_string(i);
+    a.length_m = 1.0 + 5.0 * u01(rng);
+    a.width_m = 0.5 + 2.0 * u01(rng);
+    Eigen::Vector2d p(100.0 * u01(rng) - 50.0, 100.0 * u01(rng) - 50.0);
+    double h = 6.28 * u01(rng);
+    const std::int64_t end_us = 100'000 * static_cast<std::int64_t>(1 + 45 * u01(rng));
+    for (std::int64_t tt = 0; tt <= end_us; tt += 100'000) {
+      const double v = 15.0 * u01(rng);
+      a.trajectory.push_back(tt, Pose2{p, h}, v);
+      p += 0.1 * v * Eigen::Vector2d(std::cos(h), std::sin(h));
+      h += 0.4 * (u01(rng) - 0.5);
+    }
+    s.agents.push_back(a);
+  }
+  const SceneContext geo = SceneContext::build(s, t);
+  const std::size_t per = static_cast<std::size_t>(t.rollout.sample_us / t.rollout.substep_us);
+  const std::size_t n = geo.agent_track(0).boxes.size();
+  int rows = 0;
+  for (std::size_t k = 0; k < n + 2 * per; ++k) {
+    const AgentSampleRow* row = geo.agent_sample_row(k);
+    if (k % per != 0 || k >= n) {
+      EXPECT_EQ(row, nullptr) << "k " << k;
+      continue;
+    }
+    ASSERT_NE(row, nullptr) << "k " << k;
+    ++rows;
+    for (std::size_t i = 0; i < s.agents.size(); ++i) {
+      const auto& tr = geo.agent_track(i);
+      const auto& b = tr.boxes[std::min(k, tr.boxes.size() - 1)];
+      const auto& v = tr.velocity_mps[std::min(k, tr.velocity_mps.size() - 1)];
+      EXPECT_EQ(row->cx[i], b.center.x());
+      EXPECT_EQ(row->cy[i], b.center.y());
+      EXPECT_EQ(row->vx[i], v.x());
+      EXPECT_EQ(row->vy[i], v.y());
+      EXPECT_EQ(row->radius[i], std::hypot(b.half_length_m, b.half_width_m));
+    }
+  }
+  EXPECT_EQ(rows, static_cast<int>((n - 1) / per + 1));
+}
+
 }  // namespace
 }  // namespace cf::rules

@@ -89,6 +89,13 @@ struct AgentGeo {
   cf::geometry::OrientedBox box_t0;
 };
 
+/// The agents at one sample time (safety.ttc's table): per agents() entry, the box centre, the velocity and the
+/// bounding radius hypot(half length, half width), one array per quantity so that the rule's broad phase over
+/// all agents reads them in order.
+struct AgentSampleRow {
+  std::vector<double> cx, cy, vx, vy, radius;
+};
+
 /// Precomputed per-scene geometry. Build with `SceneContext::build`; the scene must outlive nothing here
 /// (all data is copied), but the context is only meaningful for the scene and thresholds it was built from.
 class SceneContext {
@@ -119,6 +126,13 @@ class SceneContext {
   /// Broad phase: for agents()[i], one bounding box per sample interval j (covering the dense boxes at
   /// t = j*sample .. (j+1)*sample inclusive, hence also the swept hull between them).
   const std::vector<Aabb>& agent_window_aabbs(std::size_t i) const { return windows_.at(i); }
+  /// The agents at dense state k (agent_track(i).boxes[min(k, size - 1)], its velocity likewise) for every
+  /// sample time k = j * sample / substep of the tracks, or nullptr when k is not one or beyond the tracks.
+  /// The same values as read from the tracks (the radius is the same hypot), built once per scene.
+  const AgentSampleRow* agent_sample_row(std::size_t k) const {
+    const std::size_t per = static_cast<std::size_t>(sample_us_ / substep_us_);
+    return k % per == 0 && k / per < sample_rows_.size() ? &sample_rows_[k / per] : nullptr;
+  }
 
   /// nullptr when the scene has no drivable polygons.
   const cf::geometry::DrivableArea* drivable() const { return drivable_.get(); }
@@ -156,6 +170,8 @@ class SceneContext {
   std::vector<AgentGeo> agents_;
   std::vector<cf::geometry::BoxTrack> tracks_;  ///< per agents() entry
   std::vector<std::vector<Aabb>> windows_;      ///< per agents() entry, per sample interval
+  std::vector<AgentSampleRow> sample_rows_;     ///< per sample time j (dense state j * sample / substep)
+  void build_sample_rows();
   std::unique_ptr<cf::geometry::ObstacleField> dynamic_field_;
   std::unique_ptr<cf::geometry::ObstacleField> static_field_;
   std::vector<std::size_t> dynamic_agents_;
