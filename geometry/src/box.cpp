@@ -78,6 +78,13 @@ double distance(const BoxFrame& a, const BoxFrame& b) {
   // Disjoint convex polygons: the closest pair always involves a vertex of one of them.
   return std::sqrt(std::min(corners_to_box2(a, b), corners_to_box2(b, a)));
 }
+double distance_below(const BoxFrame& a, const BoxFrame& b, double limit_m) {
+  const double m = min_axis_overlap(a, b);
+  if (m >= 0.0) return 0.0;
+  // -m is the largest gap along a box axis, at most the distance (up to rounding far below kGapSlack_m).
+  if (-m >= limit_m + kGapSlack_m) return -m;
+  return std::sqrt(std::min(corners_to_box2(a, b), corners_to_box2(b, a)));
+}
 }  // namespace detail
 
 bool overlaps(const OrientedBox& a, const OrientedBox& b) { return detail::overlaps(detail::BoxFrame(a), detail::BoxFrame(b)); }

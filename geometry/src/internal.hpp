@@ -94,6 +94,11 @@ bool overlaps(const BoxFrame& a, const BoxFrame& b);
 /// Overlap or a separation of at most tol_m along every separating axis (touching up to rounding).
 bool overlaps_within(const BoxFrame& a, const BoxFrame& b, double tol_m);
 double distance(const BoxFrame& a, const BoxFrame& b);
+/// Rounding margin of distance_below's gap test: far above the rounding of the gap (coordinates of 1e6 m: 1e-10 m).
+inline constexpr double kGapSlack_m = 1e-6;
+/// distance(a, b) (the same double) when that may be below `limit_m`; otherwise some value >= limit_m: a
+/// separating-axis gap that exceeds limit_m by kGapSlack_m, so the distance does too (the corner scans skipped).
+double distance_below(const BoxFrame& a, const BoxFrame& b, double limit_m);
 /// segment_box_distance on a precomputed frame (identical result).
 double segment_box_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const BoxFrame& box);
 

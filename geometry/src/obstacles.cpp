@@ -136,8 +136,8 @@ void ObstacleField::min_distance(const EgoView& ego, const std::vector<char>* ma
         double& m = (*memo)[i * ego.es.size() + k];
         if (m < 0.0) m = detail::distance(ego.ef[k], fr[k]);
         d = m;
-      } else {
-        d = detail::distance(ego.ef[k], fr[k]);
+      } else {  // exact where it can be below best (a larger value cannot lower it)
+        d = detail::distance_below(ego.ef[k], fr[k], best);
       }
       if (d < best) {
         best = d;
@@ -322,7 +322,7 @@ std::size_t ObstacleField::first_prefix_below(const Rollout& ego, double thresho
           ek = detail::BoxFrame(es[k].box);
           have_frame = true;
         }
-        if (detail::distance(ek, f.frames[i][k]) < threshold_m) return k + 1;
+        if (detail::distance_below(ek, f.frames[i][k], threshold_m) < threshold_m) return k + 1;
       }
     }
     return 0;

@@ -36,8 +36,10 @@ std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
 // upper bound U = the exact dense minimum distance to the track with the smallest a_i. Tracks with
 // a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
 // field is empty.
-bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const SceneContext& geo, bool dynamic,
-                 const std::vector<char>& excluded, const std::vector<char>* counted, std::vector<char>& mask) {
+// `ego_slack` = cf::geometry::sweep_slack_m(r) (computed once per check).
+bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, double ego_slack, const SceneContext& geo,
+                 bool dynamic, const std::vector<char>& excluded, const std::vector<char>* counted,
+                 std::vector<char>& mask) {
   const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
   const std::size_t n = field.size();
   if (n == 0) return false;
@@ -112,7 +114,6 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, const S
   mask.assign(n, 0);
   // The slack absorbs rounding between the AABB and the exact box distance, and the corner arcs between dense
   // states (the continuous minimum may lie there, up to both sagittas outside the dense windows).
-  const double ego_slack = cf::geometry::sweep_slack_m(r);
   for (std::size_t i = 0; i < n; ++i)
     mask[i] = !excluded[agent_of(i)] &&
                       lower[i] - ego_slack - field.sweep_slack_m(i) <= upper + cf::geometry::tolerance::kCoincident_m
@@ -166,12 +167,12 @@ struct Evaluation {
   bool dyn_any = false;
 };
 
-Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_windows, const std::vector<char>& excluded,
-                    const std::vector<char>* counted) {
+Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_windows, double ego_slack,
+                    const std::vector<char>& excluded, const std::vector<char>* counted) {
   const SceneContext& geo = ctx.geo;
   Evaluation ev;
-  ev.dyn_any = broad_phase(ctx.rollout, ego_windows, geo, true, excluded, counted, ev.dyn_mask);
-  const bool stat_any = broad_phase(ctx.rollout, ego_windows, geo, false, excluded, nullptr, ev.stat_mask);
+  ev.dyn_any = broad_phase(ctx.rollout, ego_windows, ego_slack, geo, true, excluded, counted, ev.dyn_mask);
+  const bool stat_any = broad_phase(ctx.rollout, ego_windows, ego_slack, geo, false, excluded, nullptr, ev.stat_mask);
   auto take = [&](const ClearanceResult& c, auto agent_of, bool dynamic) {
     if (dynamic && c.track >= 0 && c.min_distance_m < ev.min_distance_m) {
       ev.min_distance_m = c.min_distance_m;
@@ -204,6 +205,7 @@ class ClearanceRule final : public Rule {
       return r;
     }
     const auto ego_windows = ego_window_aabbs(ctx.rollout, geo);
+    const double ego_slack = cf::geometry::sweep_slack_m(ctx.rollout);  // the corner arcs between dense states
     // Reactive followers are measured on their overlay tracks, not on their logs.
     std::vector<char> excluded(geo.agents().size(), 0);
     if (ctx.overlay)
@@ -217,7 +219,7 @@ class ClearanceRule final : public Rule {
     const std::vector<char>* counted = standing > 0 ? &moving : nullptr;
     Evaluation ev;
     for (;;) {
-      ev = evaluate(ctx, ego_windows, excluded, counted);
+      ev = evaluate(ctx, ego_windows, ego_slack, excluded, counted);
       if (!ev.contact_us) break;
       const auto ci = static_cast<std::size_t>(ev.contact_agent);
       const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(ci) : nullptr;

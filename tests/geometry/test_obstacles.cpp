@@ -348,6 +348,39 @@ TEST(ObstaclesProperty, FirstPrefixBelowMatchesPrefixClearance) {
   }
 }
 
+// Property: distance_below (the dense minimum's and first_prefix_below's test) is the exact distance, bit for bit,
+// wherever that is below the limit, and at least the limit elsewhere (its separating-axis gap is a lower bound),
+// also at UTM-size coordinates and for limits right at the distance.
+TEST(ObstaclesProperty, DistanceBelowIsTheDistanceWhereItIsBelowTheLimit) {
+  test::Rng rng(0x5eed0204);
+  int exact = 0, skipped = 0;
+  for (int c = 0; c < 4000; ++c) {
+    OrientedBox a = test::random_box(rng, 12.0, 3.0), b = test::random_box(rng, 12.0, 3.0);
+    if (c % 2 == 1) {  // far from the origin
+      const Eigen::Vector2d o(rng.uniform(-6e5, 6e5), rng.uniform(-6e6, 6e6));
+      a.center += o;
+      b.center += o;
+    }
+    const detail::BoxFrame fa(a), fb(b);
+    const double d = detail::distance(fa, fb);
+    const int kind = c % 4;
+    const double limit = kind == 0 ? d : kind == 1 ? std::nextafter(d, 0.0) : d * rng.uniform(0.0, 2.0);
+    SCOPED_TRACE("a = " + repr(a) + ", b = " + repr(b) + ", limit " + repr(limit));
+    const double v = detail::distance_below(fa, fb, limit);
+    if (d < limit) {
+      EXPECT_EQ(v, d);
+      ++exact;
+    } else {
+      EXPECT_GE(v, limit);
+      EXPECT_LE(v, d + 1e-9);  // a lower bound of the distance (or the distance itself)
+      skipped += v != d;
+    }
+    EXPECT_EQ(detail::distance_below(fa, fb, std::numeric_limits<double>::infinity()), d);
+  }
+  EXPECT_GT(exact, 500);
+  EXPECT_GT(skipped, 500);  // the corner scans are skipped
+}
+
 TEST(Ttc, HeadOnKnownValue) {
   const OrientedBox ego{{0, 0}, 0, 2, 1}, other{{30, 0.5}, 0, 2, 1};
   const auto ttc = time_to_collision(ego, {10, 0}, other, {0, 0}, 4.0, 0.1);

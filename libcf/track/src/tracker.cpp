@@ -256,7 +256,9 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerC
   if (auto problems = tracking_input_problems(world, cfg.horizon_us); !problems.empty()) return problems;
   // Track in the frame of the t0 pose, so that the result does not depend on where the scene lies (rigid-motion
   // invariance of the labels, docs/reliability.md); states are moved back to the world frame at the end.
-  const Pose2 origin = world.pose[used_samples(world, cfg.horizon_us).front()];
+  // The samples used (their validity and times are those of the frame-moved copy below too).
+  const auto idx = used_samples(world, cfg.horizon_us);
+  const Pose2 origin = world.pose[idx.front()];
   const double oc = std::cos(origin.yaw_rad), os = std::sin(origin.yaw_rad);
   cf::scene::Trajectory tr = world;
   for (auto& p : tr.pose) {
@@ -264,7 +266,6 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerC
     p.position = Eigen::Vector2d(oc * d.x() + os * d.y(), -os * d.x() + oc * d.y());
     p.yaw_rad = wrap_angle(p.yaw_rad - origin.yaw_rad);
   }
-  const auto idx = used_samples(tr, cfg.horizon_us);
   const std::int64_t t_end = tr.t_us[idx.back()];
   TrackResult out;
   for (std::int64_t t = 0;; t += cfg.step_us) {
