@@ -32,69 +32,52 @@ std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
   return window_aabbs(boxes, static_cast<std::size_t>(geo.sample_us() / geo.substep_us()));
 }
 
-// Exact broad phase for one field: lower bound a_i = min over sample windows of the window-AABB distance;
-// upper bound U = the exact dense minimum distance to the track with the smallest a_i. Tracks with
-// a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
-// field is empty.
-// `ego_slack` = cf::geometry::sweep_slack_m(r) (computed once per check).
-bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, double ego_slack, const SceneContext& geo,
-                 bool dynamic, const std::vector<char>& excluded, const std::vector<char>* counted,
-                 std::vector<char>& mask) {
-  const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
-  const std::size_t n = field.size();
-  if (n == 0) return false;
-  std::vector<double> lower(n, detail::kInf);
-  std::size_t best = n;
-  auto agent_of = [&](std::size_t i) { return dynamic ? geo.dynamic_agent(i) : geo.static_agent(i); };
-  std::vector<double> gaps;  // per window: gap2, computed once
-  for (std::size_t i = 0; i < n; ++i) {
-    if (excluded[agent_of(i)]) continue;
-    const auto& w = geo.agent_window_aabbs(agent_of(i));
-    // lower[i] = min_j of the window distances. The window with the smallest squared gap goes first; a window
-    // whose squared gap exceeds lower^2 (1 + 1e-10) has a distance (hypot, within an ulp) above the current
-    // minimum, so skipping it cannot change the minimum (a plain minimum: the order does not matter).
-    const std::size_t nw = std::min(w.size(), ego_windows.size());
-    auto gap2 = [&](std::size_t j) {
-      const Aabb &a = ego_windows[j], &o = w[j];
-      const double dx = std::max({0.0, o.min.x() - a.max.x(), a.min.x() - o.max.x()});
-      const double dy = std::max({0.0, o.min.y() - a.max.y(), a.min.y() - o.max.y()});
-      return dx * dx + dy * dy;
-    };
-    double li = lower[i];
-    if (nw > 0) {
-      gaps.resize(nw);
-      std::size_t jm = 0;
-      for (std::size_t j = 0; j < nw; ++j) {
-        gaps[j] = gap2(j);
-        if (gaps[j] < gaps[jm]) jm = j;
-      }
-      li = std::min(li, ego_windows[jm].distance(w[jm]));
-      double skip2 = li * li * (1.0 + 1e-10);
-      for (std::size_t j = 0; j < nw; ++j) {
-        if (j == jm || gaps[j] > skip2) continue;
-        const double d = ego_windows[j].distance(w[j]);
-        if (d < li) {
-          li = d;
-          skip2 = li * li * (1.0 + 1e-10);
-        }
-      }
-    }
-    lower[i] = li;
-    if (best == n || lower[i] < lower[best]) best = i;
+// Squared distance between two boxes from their axis gaps (0 when they overlap).
+double gap2(const Aabb& a, const Aabb& o) {
+  const double dx = std::max({0.0, o.min.x() - a.max.x(), a.min.x() - o.max.x()});
+  const double dy = std::max({0.0, o.min.y() - a.max.y(), a.min.y() - o.max.y()});
+  return dx * dx + dy * dy;
+}
+
+// min_j of the distances between the ego's and an agent's window j (inf without a common window). The window with
+// the smallest squared gap goes first; a window whose squared gap exceeds lower^2 (1 + 1e-10) has a distance
+// (hypot, within an ulp) above the current minimum, so skipping it cannot change the minimum (a plain minimum:
+// the order does not matter). `gaps` is scratch.
+double window_lower(const std::vector<Aabb>& ego_windows, const std::vector<Aabb>& w, std::vector<double>& gaps) {
+  const std::size_t nw = std::min(w.size(), ego_windows.size());
+  if (nw == 0) return detail::kInf;
+  gaps.resize(nw);
+  std::size_t jm = 0;
+  for (std::size_t j = 0; j < nw; ++j) {
+    gaps[j] = gap2(ego_windows[j], w[j]);
+    if (gaps[j] < gaps[jm]) jm = j;
   }
-  if (best == n) return false;  // every track excluded
-  // upper = the minimum over the states of the exact distance to the best track. A plain minimum does not
-  // depend on the visiting order, so the state with the smallest lower bound (centre distance minus both
-  // bounding radii) goes first, and states whose bound exceeds the minimum so far by more than any rounding
-  // are skipped: the value is exact.
+  double li = ego_windows[jm].distance(w[jm]);
+  double skip2 = li * li * (1.0 + 1e-10);
+  for (std::size_t j = 0; j < nw; ++j) {
+    if (j == jm || gaps[j] > skip2) continue;
+    const double d = ego_windows[j].distance(w[j]);
+    if (d < li) {
+      li = d;
+      skip2 = li * li * (1.0 + 1e-10);
+    }
+  }
+  return li;
+}
+
+// The exact minimum over the (counted) dense states of the distance between the ego and `track`. A plain minimum
+// does not depend on the visiting order, so the state with the smallest lower bound (centre distance minus both
+// bounding radii) goes first, and states whose bound exceeds the minimum so far by more than any rounding are
+// skipped: the value is exact.
+double dense_upper(const Rollout& r, const cf::geometry::BoxTrack& track, std::int64_t substep_us,
+                   const std::vector<char>* counted) {
   double upper = detail::kInf;
-  const auto& track = field.track(best);
   constexpr double kPruneSlack_m = 1e-6;
   const std::size_t ns = r.states.size();
   std::vector<double> lb(ns);
   std::size_t k_first = 0;
   auto box_at = [&](std::size_t q) -> const cf::geometry::OrientedBox& {
-    return track.boxes[std::min(detail::track_index(r.states[q].t_us, geo.substep_us()), track.boxes.size() - 1)];
+    return track.boxes[std::min(detail::track_index(r.states[q].t_us, substep_us), track.boxes.size() - 1)];
   };
   auto counts = [&](std::size_t q) { return !counted || (*counted)[q] != 0; };
   for (std::size_t q = 0; q < ns; ++q) {
@@ -111,14 +94,63 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, double 
     if (q == k_first || !counts(q) || lb[q] > upper + kPruneSlack_m) continue;
     upper = std::min(upper, cf::geometry::distance(r.states[q].box, box_at(q)));
   }
+  return upper;
+}
+
+// Exact broad phase for one field: lower bound a_i = min over sample windows of the window-AABB distance;
+// upper bound U = the exact dense minimum distance to the track with the smallest a_i. Tracks with
+// a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
+// field is empty. `ego_slack` = cf::geometry::sweep_slack_m(r) (computed once per check).
+//
+// a_i is at least the distance between the unions of both window sets (they contain the windows): where that
+// bound already exceeds the smallest a_i so far (or, for the mask, U plus the slacks) by more than any rounding,
+// a_i is not computed. Only work is skipped: the best track and every mask entry are those of the exact a_i.
+bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, double ego_slack, const SceneContext& geo,
+                 bool dynamic, const std::vector<char>& excluded, const std::vector<char>* counted,
+                 std::vector<char>& mask) {
+  const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
+  const std::size_t n = field.size();
+  if (n == 0) return false;
+  constexpr double kSkipSlack_m = 1e-6;  // far above the rounding of the distances compared
+  Aabb ego_all;
+  for (const Aabb& w : ego_windows) {
+    ego_all.expand(w.min);
+    ego_all.expand(w.max);
+  }
+  std::vector<double> lower(n, detail::kInf), bound2(n, 0.0);
+  std::vector<char> known(n, 0);  // lower[i] computed
+  std::size_t best = n;
+  auto agent_of = [&](std::size_t i) { return dynamic ? geo.dynamic_agent(i) : geo.static_agent(i); };
+  std::vector<double> gaps;  // per window: gap2, computed once
+  auto compute = [&](std::size_t i) {
+    lower[i] = window_lower(ego_windows, geo.agent_window_aabbs(agent_of(i)), gaps);
+    known[i] = 1;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (excluded[agent_of(i)]) continue;
+    bound2[i] = gap2(ego_all, geo.agent_windows_union(agent_of(i)));
+    if (best != n) {
+      const double skip = lower[best] + kSkipSlack_m;
+      if (bound2[i] > skip * skip) continue;  // a_i > a_best: neither the best nor one that changes it
+    }
+    compute(i);
+    if (best == n || lower[i] < lower[best]) best = i;
+  }
+  if (best == n) return false;  // every track excluded
+  const double upper = dense_upper(r, field.track(best), geo.substep_us(), counted);
   mask.assign(n, 0);
   // The slack absorbs rounding between the AABB and the exact box distance, and the corner arcs between dense
   // states (the continuous minimum may lie there, up to both sagittas outside the dense windows).
-  for (std::size_t i = 0; i < n; ++i)
-    mask[i] = !excluded[agent_of(i)] &&
-                      lower[i] - ego_slack - field.sweep_slack_m(i) <= upper + cf::geometry::tolerance::kCoincident_m
-                  ? 1
-                  : 0;
+  const double limit = upper + cf::geometry::tolerance::kCoincident_m;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (excluded[agent_of(i)]) continue;
+    if (!known[i]) {
+      const double lo = std::sqrt(bound2[i]) - kSkipSlack_m - ego_slack - field.sweep_slack_m(i);
+      if (lo > limit) continue;  // a_i - the slacks > limit as well
+      compute(i);
+    }
+    mask[i] = lower[i] - ego_slack - field.sweep_slack_m(i) <= limit ? 1 : 0;
+  }
   mask[best] = 1;
   return true;
 }

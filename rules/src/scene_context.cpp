@@ -401,6 +401,12 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
     }
     c.agents_.push_back(std::move(g));
     c.windows_.push_back(window_aabbs(track.boxes, static_cast<std::size_t>(ro.sample_us / ro.substep_us)));
+    Aabb all;
+    for (const Aabb& w : c.windows_.back()) {
+      all.expand(w.min);
+      all.expand(w.max);
+    }
+    c.window_unions_.push_back(all);
     c.tracks_.push_back(std::move(track));
   }
   c.dynamic_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(dyn_tracks), ro.substep_us);

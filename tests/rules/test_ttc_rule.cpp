@@ -93,12 +93,10 @@ TEST(TtcProperty, MeasuredEqualsTheBruteForceMinimum) {
   EXPECT_GT(finite, 40);  // predicted collisions occur (the broad phases are exercised on both sides)
 }
 
-// The scene's table of agent sample states (SceneContext::agent_sample_row, read by safety.ttc) holds, bit for
-// bit, what the tracks give at every sample time, with the clamp at the end of shorter tracks; no row elsewhere.
-TEST(TtcProperty, AgentSampleRowsEqualTheTracks) {
-  std::mt19937 rng(0x5eed1409);
+// Wandering agents of random sizes with logs of random length (clamped tracks), a standing ego.
+Scene wandering_scene(std::uint32_t seed) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
-  Thresholds t;
   Scene s;
   s.id = "rows";
   s.ego.footprint = {4.8, 2.0, 1.0};
@@ -106,7 +104,7 @@ TEST(TtcProperty, AgentSampleRowsEqualTheTracks) {
   st.pose = Pose2{Eigen::Vector2d::Zero(), 0.0};
   st.speed_mps = 5.0;
   s.ego.history.push_back(st);
-  for (int i = 0; i < 12; ++i) {  // wandering agents of random sizes, logs of random length (clamped tracks)
+  for (int i = 0; i < 12; ++i) {
     Agent a;
     a.id = "a" + std::to_string(i);
     a.length_m = 1.0 + 5.0 * u01(rng);
@@ -122,6 +120,14 @@ TEST(TtcProperty, AgentSampleRowsEqualTheTracks) {
     }
     s.agents.push_back(a);
   }
+  return s;
+}
+
+// The scene's table of agent sample states (SceneContext::agent_sample_row, read by safety.ttc) holds, bit for
+// bit, what the tracks give at every sample time, with the clamp at the end of shorter tracks; no row elsewhere.
+TEST(TtcProperty, AgentSampleRowsEqualTheTracks) {
+  const Thresholds t;
+  const Scene s = wandering_scene(0x5eed1409);
   const SceneContext geo = SceneContext::build(s, t);
   const std::size_t per = static_cast<std::size_t>(t.rollout.sample_us / t.rollout.substep_us);
   const std::size_t n = geo.agent_track(0).boxes.size();
@@ -146,6 +152,27 @@ TEST(TtcProperty, AgentSampleRowsEqualTheTracks) {
     }
   }
   EXPECT_EQ(rows, static_cast<int>((n - 1) / per + 1));
+}
+
+// The union of an agent's windows (safety.clearance's broad phase bounds every window distance by it) contains
+// every window and is no larger than their hull.
+TEST(SceneContextTables, WindowUnionsAreTheHullOfTheWindows) {
+  const Thresholds t;
+  const Scene s = wandering_scene(0x5eed140a);
+  const SceneContext geo = SceneContext::build(s, t);
+  for (std::size_t i = 0; i < s.agents.size(); ++i) {
+    const Aabb& u = geo.agent_windows_union(i);
+    const auto& ws = geo.agent_window_aabbs(i);
+    ASSERT_FALSE(ws.empty());
+    Eigen::Vector2d lo = ws.front().min, hi = ws.front().max;
+    for (const Aabb& w : ws) {
+      EXPECT_TRUE(u.contains(w.min) && u.contains(w.max));
+      lo = lo.cwiseMin(w.min);
+      hi = hi.cwiseMax(w.max);
+    }
+    EXPECT_EQ(u.min, lo);
+    EXPECT_EQ(u.max, hi);
+  }
 }
 
 }  // namespace

@@ -126,6 +126,9 @@ class SceneContext {
   /// Broad phase: for agents()[i], one bounding box per sample interval j (covering the dense boxes at
   /// t = j*sample .. (j+1)*sample inclusive, hence also the swept hull between them).
   const std::vector<Aabb>& agent_window_aabbs(std::size_t i) const { return windows_.at(i); }
+  /// The union of agent_window_aabbs(i) (empty without windows): its distance to a box containing a set of
+  /// windows is at most every window distance (safety.clearance's broad phase).
+  const Aabb& agent_windows_union(std::size_t i) const { return window_unions_.at(i); }
   /// The agents at dense state k (agent_track(i).boxes[min(k, size - 1)], its velocity likewise) for every
   /// sample time k = j * sample / substep of the tracks, or nullptr when k is not one or beyond the tracks.
   /// The same values as read from the tracks (the radius is the same hypot), built once per scene.
@@ -170,6 +173,7 @@ class SceneContext {
   std::vector<AgentGeo> agents_;
   std::vector<cf::geometry::BoxTrack> tracks_;  ///< per agents() entry
   std::vector<std::vector<Aabb>> windows_;      ///< per agents() entry, per sample interval
+  std::vector<Aabb> window_unions_;             ///< per agents() entry, the union of its windows
   std::vector<AgentSampleRow> sample_rows_;     ///< per sample time j (dense state j * sample / substep)
   void build_sample_rows();
   std::unique_ptr<cf::geometry::ObstacleField> dynamic_field_;
