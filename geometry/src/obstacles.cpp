@@ -127,24 +127,51 @@ void ObstacleField::min_distance(const EgoView& ego, const std::vector<char>* ma
     if (!(ego.aabb.distance(f.total_aabb[i]) < best)) continue;
     const auto& ra = f.radius[i];
     const auto& fr = f.frames[i];
-    for (std::size_t k = 0; k < n; ++k) {
-      if (ego.counted && (*ego.counted)[k] == 0) continue;
-      const double lb = (es[k].box.center - boxes[k].center).norm() - ego.re - ra[k];
-      if (lb >= best) continue;
-      double d;
-      if (memo) {  // distance is a pure function of (track, state): memoised across prefix evaluations
+    auto lower = [&](std::size_t k) { return (es[k].box.center - boxes[k].center).norm() - ego.re - ra[k]; };
+    auto counts = [&](std::size_t k) { return !ego.counted || (*ego.counted)[k] != 0; };
+    if (memo) {  // distance is a pure function of (track, state): memoised across prefix evaluations
+      for (std::size_t k = 0; k < n; ++k) {
+        if (!counts(k) || lower(k) >= best) continue;
         double& m = (*memo)[i * ego.es.size() + k];
         if (m < 0.0) m = detail::distance(ego.ef[k], fr[k]);
-        d = m;
-      } else {  // exact where it can be below best (a larger value cannot lower it)
-        d = detail::distance_below(ego.ef[k], fr[k], best);
+        if (m < best) {
+          best = m;
+          res.min_distance_m = m;
+          res.track = static_cast<int>(i);
+          res.t_us = es[k].t_us;
+        }
       }
-      if (d < best) {
+      continue;
+    }
+    // The state with the smallest lower bound first (its distance usually bounds the others', whose corner scans
+    // distance_below then skips), then the others in time order. The result is the time-order scan's: the first
+    // state (ascending) of this track at its minimum, if that is below the earlier tracks' (an earlier state at
+    // the same distance replaces a later one; a state is skipped only where its bound exceeds the minimum so
+    // far by more than any rounding, so it cannot be at or below it).
+    constexpr double kBoundSlack_m = 1e-6;
+    std::size_t k_first = n;
+    double lb_first = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < n; ++k) {
+      if (!counts(k)) continue;
+      const double lb = lower(k);
+      if (lb < lb_first) lb_first = lb, k_first = k;
+    }
+    if (k_first == n || !(lb_first < best + kBoundSlack_m)) continue;
+    std::size_t best_k = n;  // this track's state at `best`, when it set it
+    auto visit = [&](std::size_t k) {
+      const double d = detail::distance_below(ego.ef[k], fr[k], best);
+      if (d < best || (d == best && best_k != n && k < best_k)) {
         best = d;
+        best_k = k;
         res.min_distance_m = d;
         res.track = static_cast<int>(i);
         res.t_us = es[k].t_us;
       }
+    };
+    visit(k_first);
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == k_first || !counts(k) || lower(k) > best + kBoundSlack_m) continue;
+      visit(k);
     }
   }
 }
@@ -265,6 +292,20 @@ ClearanceResult ObstacleField::clearance(const Rollout& ego, const std::vector<c
       }
     }
   }
+  return res;
+}
+
+ClearanceResult ObstacleField::dense_clearance(const Rollout& ego, const std::vector<char>* mask,
+                                               const std::vector<char>* counted) const {
+  ClearanceResult res;
+  const auto& es = ego.states;
+  if (es.empty()) return res;
+  check_ego(ego, mask, impl_->substep_us, impl_->tracks.size(), "dense_clearance");
+  check_counted(counted, es.size(), "dense_clearance");
+  std::vector<detail::BoxFrame> ef;
+  ef.reserve(es.size());
+  for (const auto& s : es) ef.emplace_back(s.box);
+  min_distance(EgoView(es, es.size(), ef, counted), mask, res);
   return res;
 }
 

@@ -381,6 +381,57 @@ TEST(ObstaclesProperty, DistanceBelowIsTheDistanceWhereItIsBelowTheLimit) {
   EXPECT_GT(skipped, 500);  // the corner scans are skipped
 }
 
+// Property: the dense minimum (dense_clearance, the first part of clearance(); it visits the state with the
+// smallest centre bound first and skips corner scans by distance_below) equals the plain scan over every track
+// and counted state in (track, state) order, bit for bit: value, track and time, ties included (standing egos
+// and agents, duplicated tracks: equal distances at many states and on several tracks).
+TEST(ObstaclesProperty, DenseClearanceEqualsThePlainScanTiesIncluded) {
+  test::Rng rng(0x5eed0205);
+  int ties = 0;
+  for (int c = 0; c < 300; ++c) {
+    Rollout ego = turning_ego(rng);
+    const bool standing = c % 3 == 0;
+    if (standing)
+      for (auto& st : ego.states) st.box = ego.states.front().box;
+    std::vector<BoxTrack> tracks;
+    const int m = 1 + static_cast<int>(rng.bits() % 6);
+    for (int i = 0; i < m; ++i) {
+      BoxTrack tr = turning_track(rng, 30 + static_cast<int>(rng.bits() % 15));
+      tr.boxes.front().center = ego.states.front().box.center + Eigen::Vector2d(rng.uniform(-12, 12), rng.uniform(-12, 12));
+      if (standing || rng.bits() % 3 == 0)
+        for (auto& b : tr.boxes) b = tr.boxes.front();
+      tracks.push_back(tr);
+      if (rng.bits() % 4 == 0) tracks.push_back(tr);  // a duplicate: the lower index wins
+    }
+    const ObstacleField field(tracks, 100000);
+    std::vector<char> counted(ego.states.size(), 1);
+    const bool use_counted = c % 2 == 1;
+    if (use_counted)
+      for (auto& x : counted) x = rng.bits() % 4 != 0;
+    std::vector<char> mask(tracks.size(), 1);
+    if (c % 5 == 0) mask[rng.bits() % mask.size()] = 0;
+    const ClearanceResult got = field.dense_clearance(ego, &mask, use_counted ? &counted : nullptr);
+    double best = std::numeric_limits<double>::infinity();
+    int track = -1, at_best = 0;
+    std::int64_t t_us = 0;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+      if (!mask[i]) continue;
+      for (std::size_t k = 0; k < std::min(ego.states.size(), tracks[i].boxes.size()); ++k) {
+        if (!counted[k]) continue;
+        const double d = distance(ego.states[k].box, tracks[i].boxes[k]);
+        if (d == best) ++at_best;
+        if (d < best) best = d, track = static_cast<int>(i), t_us = ego.states[k].t_us, at_best = 1;
+      }
+    }
+    SCOPED_TRACE("case " + std::to_string(c));
+    ASSERT_EQ(got.min_distance_m, best);
+    ASSERT_EQ(got.track, track);
+    if (track >= 0) ASSERT_EQ(got.t_us, t_us);
+    ties += at_best > 1;
+  }
+  EXPECT_GT(ties, 60);  // the tie rule is exercised
+}
+
 TEST(Ttc, HeadOnKnownValue) {
   const OrientedBox ego{{0, 0}, 0, 2, 1}, other{{30, 0.5}, 0, 2, 1};
   const auto ttc = time_to_collision(ego, {10, 0}, other, {0, 0}, 4.0, 0.1);

@@ -53,6 +53,12 @@ class ObstacleField {
   ClearanceResult clearance(const Rollout& ego, const std::vector<char>* mask = nullptr,
                             const std::vector<char>* counted = nullptr) const;
 
+  /// The minimum over the dense states only (the first part of clearance(): no between-state search, no contact
+  /// test): min_distance_m over the (masked) tracks and (counted) states, with track and t_us those of the first
+  /// such pair in (track, state) order that attains it.
+  ClearanceResult dense_clearance(const Rollout& ego, const std::vector<char>* mask = nullptr,
+                                  const std::vector<char>* counted = nullptr) const;
+
   /// The shortest prefix length n (1 <= n <= states) such that the rollout cut to its first n dense states
   /// comes closer than threshold_m to a track, at a dense state or between two (continuous time), or 0 when
   /// even the whole rollout stays at or above it.
