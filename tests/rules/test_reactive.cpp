@@ -10,6 +10,7 @@
 #include "cf/rules/engine.hpp"
 #include "cf/rules/reactive.hpp"
 #include "rule_case.hpp"
+#include "test_scenes.hpp"
 
 namespace cf::rules {
 namespace {
@@ -25,13 +26,7 @@ Scene road(double ego_v) {
   Scene s;
   s.id = "reactive";
   s.ego.footprint = {4.8, 2.0, 1.0};
-  for (std::int64_t t : {-1500000, -1000000, -500000, 0}) {
-    cf::scene::EgoState st;
-    st.t_us = t;
-    st.pose = Pose2{Eigen::Vector2d(ego_v * static_cast<double>(t) * 1e-6, 0.0), 0.0};
-    st.speed_mps = ego_v;
-    s.ego.history.push_back(st);
-  }
+  test::constant_speed_history(s, ego_v);
   cf::scene::Lane l;
   l.id = "l1";
   l.centerline = {{-200.0, 0.0}, {300.0, 0.0}};

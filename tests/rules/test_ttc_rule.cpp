@@ -9,6 +9,7 @@
 
 #include "cf/geometry/obstacles.hpp"
 #include "cf/rules/engine.hpp"
+#include "test_scenes.hpp"
 
 namespace cf::rules {
 namespace {
@@ -32,13 +33,7 @@ TEST(TtcProperty, MeasuredEqualsTheBruteForceMinimum) {
     s.id = "ttc";
     s.ego.footprint = {4.8, 2.0, 1.0};
     const double v = uni(0.0, 20.0);
-    for (std::int64_t tt : {-1500000, -1000000, -500000, 0}) {
-      cf::scene::EgoState st;
-      st.t_us = tt;
-      st.pose = Pose2{Eigen::Vector2d(v * static_cast<double>(tt) * 1e-6, 0.0), 0.0};
-      st.speed_mps = v;
-      s.ego.history.push_back(st);
-    }
+    test::constant_speed_history(s, v);
     for (int i = 0; i < 30; ++i) {  // agents anywhere within 80 m, straight at constant speed, any heading
       Agent a;
       a.id = "a" + std::to_string(i);
