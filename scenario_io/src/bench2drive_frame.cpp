@@ -23,6 +23,7 @@
 
 #include "bench2drive_detail.hpp"
 #include "cf/io/bench2drive_frame.hpp"
+#include "json_integer.hpp"
 
 namespace cf::io {
 
@@ -425,12 +426,12 @@ class Checker {
       error(ptr + "/" + key, std::string("expected integer, got ") + type_name(*m));
       return std::nullopt;
     }
-    if (m->is_number_unsigned() ? m->get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)
-                                : (m->get<std::int64_t>() < INT_MIN || m->get<std::int64_t>() > INT_MAX)) {
+    const auto v = detail::integer_in(*m, INT_MIN, INT_MAX);
+    if (!v) {
       error(ptr + "/" + key, "integer out of range: " + m->dump());
       return std::nullopt;
     }
-    return static_cast<int>(m->get<std::int64_t>());
+    return static_cast<int>(*v);
   }
   std::optional<bool> boolean(const json& obj, const std::string& ptr, const char* key, bool required) {
     const json* m = member(obj, ptr, key, required);

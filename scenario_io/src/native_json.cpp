@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "cf/io/json_locator.hpp"
+#include "json_integer.hpp"
 #include "cf/io/native_scene.hpp"
 
 namespace cf::io::detail {
@@ -301,15 +302,11 @@ std::optional<double> Collector::number(const Json& j, const std::string& ptr) {
 }
 
 std::optional<std::int64_t> Collector::integer(const Json& j, const std::string& ptr) {
-  if (j.is_number_unsigned()) {
-    const auto u = j.get<std::uint64_t>();
-    if (u > static_cast<std::uint64_t>(INT64_MAX)) {
-      error(ptr, "integer " + j.dump() + " is out of range");
-      return std::nullopt;
-    }
-    return static_cast<std::int64_t>(u);
+  if (j.is_number_integer()) {
+    const auto v = integer_in(j, INT64_MIN, INT64_MAX);
+    if (!v) error(ptr, "integer " + j.dump() + " is out of range");
+    return v;
   }
-  if (j.is_number_integer()) return j.get<std::int64_t>();
   if (j.is_number_float()) {
     error(ptr, "expected integer, got non-integer number " + j.dump());
     return std::nullopt;

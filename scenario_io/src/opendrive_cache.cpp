@@ -17,6 +17,7 @@
 #include "cf/base/sha256.hpp"
 #include "cf/io/json_locator.hpp"
 #include "cf/io/opendrive_cache.hpp"
+#include "json_integer.hpp"
 
 namespace cf::io {
 namespace {
@@ -275,10 +276,9 @@ json summary_to_json(const OpenDriveSummary& s) {
 /// member (json's get<int> would convert it with undefined behaviour).
 int count_from_json(const json& j) {
   if (!j.is_number_integer()) throw std::runtime_error("expected a non-negative integer, got " + j.dump());
-  if (j.is_number_unsigned() ? j.get<std::uint64_t>() > static_cast<std::uint64_t>(INT_MAX)
-                             : (j.get<std::int64_t>() < 0 || j.get<std::int64_t>() > INT_MAX))
-    throw std::runtime_error("count out of range: " + j.dump());
-  return static_cast<int>(j.get<std::int64_t>());
+  const auto v = detail::integer_in(j, 0, INT_MAX);
+  if (!v) throw std::runtime_error("count out of range: " + j.dump());
+  return static_cast<int>(*v);
 }
 
 int count_member(const json& j, const char* key, std::string& where) {

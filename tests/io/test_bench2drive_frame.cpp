@@ -331,6 +331,28 @@ TEST(Bench2DriveSchema, MissingKeysWrongTypesAndUnknownClasses) {
   EXPECT_TRUE(has_trigger);
 }
 
+// An integer field beyond int (a traffic light's state of 2^40 or -2^40) is a located error, never a
+// conversion to int (undefined behaviour); a float there is a type error.
+TEST(Bench2DriveSchema, AnIntegerBeyondIntIsALocatedError) {
+  for (const char* state : {"1099511627776", "-1099511627776"}) {
+    auto r = cf::io::parse_bench2drive_frame(
+        frame_text("1.0", "8.0", "[1.0, 2.0, 0.0]",
+                   std::string(",\n    {\"class\": \"traffic_light\", \"id\": \"2\", \"location\": [1, 2, 3], "
+                               "\"trigger_volume_location\": [1, 2, 3], \"state\": ") + state + "}"),
+        "i.json", 0);
+    ASSERT_FALSE(r.ok()) << state;
+    EXPECT_EQ(cf::format_diagnostic(r.diagnostics()[0]),
+              std::string("i.json: /bounding_boxes/1/state: integer out of range: ") + state);
+  }
+  auto f = cf::io::parse_bench2drive_frame(
+      frame_text("1.0", "8.0", "[1.0, 2.0, 0.0]",
+                 ",\n    {\"class\": \"traffic_light\", \"id\": \"2\", \"location\": [1, 2, 3], "
+                 "\"trigger_volume_location\": [1, 2, 3], \"state\": 2.5}"),
+      "i.json", 0);
+  ASSERT_FALSE(f.ok());
+  EXPECT_EQ(cf::format_diagnostic(f.diagnostics()[0]), "i.json: /bounding_boxes/1/state: expected integer, got number");
+}
+
 TEST(Bench2DriveSchema, ErrorsPerFrameAreCapped) {
   std::string boxes;
   for (int i = 0; i < 25; ++i) boxes += ",\n    {\"class\": \"walker\"}";  // 5 missing keys each

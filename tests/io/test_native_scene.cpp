@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <set>
@@ -285,6 +287,13 @@ TEST(ReadScene, IntegersMustBeIntegers) {
   EXPECT_EQ(problems(j.dump()),
             (std::vector<std::string>{"/ego/history/0/t_us: expected integer, got non-integer number -1500000.0",
                                       "/t0_us: expected integer, got string"}));
+}
+
+TEST(ReadScene, AnIntegerBeyondInt64IsOutOfRange) {
+  auto j = minimal_json();
+  j["t0_us"] = std::numeric_limits<std::uint64_t>::max();
+  EXPECT_EQ(problems(j.dump()),
+            (std::vector<std::string>{"/t0_us: integer 18446744073709551615 is out of range"}));
 }
 
 TEST(ReadScene, StopLineControlledBySignalNeedsASignalId) {
