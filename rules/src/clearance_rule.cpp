@@ -32,6 +32,22 @@ std::vector<Aabb> ego_window_aabbs(const Rollout& r, const SceneContext& geo) {
   return window_aabbs(boxes, static_cast<std::size_t>(geo.sample_us() / geo.substep_us()));
 }
 
+// What the broad phases need of the ego, computed once per check: its sample windows, their union and the
+// corner arcs' slack between dense states (cf::geometry::sweep_slack_m).
+struct EgoWindows {
+  std::vector<Aabb> windows;
+  Aabb all;
+  double slack = 0.0;
+};
+
+EgoWindows ego_windows_of(const Rollout& r, const SceneContext& geo) {
+  EgoWindows e;
+  e.windows = ego_window_aabbs(r, geo);
+  e.all = aabb_of(e.windows);
+  e.slack = cf::geometry::sweep_slack_m(r);
+  return e;
+}
+
 // Squared distance between two boxes from their axis gaps (0 when they overlap).
 double gap2(const Aabb& a, const Aabb& o) {
   const double dx = std::max({0.0, o.min.x() - a.max.x(), a.min.x() - o.max.x()});
@@ -100,35 +116,29 @@ double dense_upper(const Rollout& r, const cf::geometry::BoxTrack& track, std::i
 // Exact broad phase for one field: lower bound a_i = min over sample windows of the window-AABB distance;
 // upper bound U = the exact dense minimum distance to the track with the smallest a_i. Tracks with
 // a_i > U can neither be the closest nor touch the ego, so they are masked out. Returns false when the
-// field is empty. `ego_slack` = cf::geometry::sweep_slack_m(r) (computed once per check).
+// field is empty.
 //
 // a_i is at least the distance between the unions of both window sets (they contain the windows): where that
 // bound already exceeds the smallest a_i so far (or, for the mask, U plus the slacks) by more than any rounding,
 // a_i is not computed. Only work is skipped: the best track and every mask entry are those of the exact a_i.
-bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, double ego_slack, const SceneContext& geo,
-                 bool dynamic, const std::vector<char>& excluded, const std::vector<char>* counted,
-                 std::vector<char>& mask) {
+bool broad_phase(const Rollout& r, const EgoWindows& ego, const SceneContext& geo, bool dynamic,
+                 const std::vector<char>& excluded, const std::vector<char>* counted, std::vector<char>& mask) {
   const auto& field = dynamic ? geo.dynamic_field() : geo.static_field();
   const std::size_t n = field.size();
   if (n == 0) return false;
   constexpr double kSkipSlack_m = 1e-6;  // far above the rounding of the distances compared
-  Aabb ego_all;
-  for (const Aabb& w : ego_windows) {
-    ego_all.expand(w.min);
-    ego_all.expand(w.max);
-  }
   std::vector<double> lower(n, detail::kInf), bound2(n, 0.0);
   std::vector<char> known(n, 0);  // lower[i] computed
   std::size_t best = n;
   auto agent_of = [&](std::size_t i) { return dynamic ? geo.dynamic_agent(i) : geo.static_agent(i); };
   std::vector<double> gaps;  // per window: gap2, computed once
   auto compute = [&](std::size_t i) {
-    lower[i] = window_lower(ego_windows, geo.agent_window_aabbs(agent_of(i)), gaps);
+    lower[i] = window_lower(ego.windows, geo.agent_window_aabbs(agent_of(i)), gaps);
     known[i] = 1;
   };
   for (std::size_t i = 0; i < n; ++i) {
     if (excluded[agent_of(i)]) continue;
-    bound2[i] = gap2(ego_all, geo.agent_windows_union(agent_of(i)));
+    bound2[i] = gap2(ego.all, geo.agent_windows_union(agent_of(i)));
     if (best != n) {
       const double skip = lower[best] + kSkipSlack_m;
       if (bound2[i] > skip * skip) continue;  // a_i > a_best: neither the best nor one that changes it
@@ -145,11 +155,11 @@ bool broad_phase(const Rollout& r, const std::vector<Aabb>& ego_windows, double 
   for (std::size_t i = 0; i < n; ++i) {
     if (excluded[agent_of(i)]) continue;
     if (!known[i]) {
-      const double lo = std::sqrt(bound2[i]) - kSkipSlack_m - ego_slack - field.sweep_slack_m(i);
+      const double lo = std::sqrt(bound2[i]) - kSkipSlack_m - ego.slack - field.sweep_slack_m(i);
       if (lo > limit) continue;  // a_i - the slacks > limit as well
       compute(i);
     }
-    mask[i] = lower[i] - ego_slack - field.sweep_slack_m(i) <= limit ? 1 : 0;
+    mask[i] = lower[i] - ego.slack - field.sweep_slack_m(i) <= limit ? 1 : 0;
   }
   mask[best] = 1;
   return true;
@@ -199,12 +209,12 @@ struct Evaluation {
   bool dyn_any = false;
 };
 
-Evaluation evaluate(const CheckContext& ctx, const std::vector<Aabb>& ego_windows, double ego_slack,
-                    const std::vector<char>& excluded, const std::vector<char>* counted) {
+Evaluation evaluate(const CheckContext& ctx, const EgoWindows& ego, const std::vector<char>& excluded,
+                    const std::vector<char>* counted) {
   const SceneContext& geo = ctx.geo;
   Evaluation ev;
-  ev.dyn_any = broad_phase(ctx.rollout, ego_windows, ego_slack, geo, true, excluded, counted, ev.dyn_mask);
-  const bool stat_any = broad_phase(ctx.rollout, ego_windows, ego_slack, geo, false, excluded, nullptr, ev.stat_mask);
+  ev.dyn_any = broad_phase(ctx.rollout, ego, geo, true, excluded, counted, ev.dyn_mask);
+  const bool stat_any = broad_phase(ctx.rollout, ego, geo, false, excluded, nullptr, ev.stat_mask);
   auto take = [&](const ClearanceResult& c, auto agent_of, bool dynamic) {
     if (dynamic && c.track >= 0 && c.min_distance_m < ev.min_distance_m) {
       ev.min_distance_m = c.min_distance_m;
@@ -236,8 +246,7 @@ class ClearanceRule final : public Rule {
       r.detail = "no agents";
       return r;
     }
-    const auto ego_windows = ego_window_aabbs(ctx.rollout, geo);
-    const double ego_slack = cf::geometry::sweep_slack_m(ctx.rollout);  // the corner arcs between dense states
+    const EgoWindows ego = ego_windows_of(ctx.rollout, geo);
     // Reactive followers are measured on their overlay tracks, not on their logs.
     std::vector<char> excluded(geo.agents().size(), 0);
     if (ctx.overlay)
@@ -251,7 +260,7 @@ class ClearanceRule final : public Rule {
     const std::vector<char>* counted = standing > 0 ? &moving : nullptr;
     Evaluation ev;
     for (;;) {
-      ev = evaluate(ctx, ego_windows, ego_slack, excluded, counted);
+      ev = evaluate(ctx, ego, excluded, counted);
       if (!ev.contact_us) break;
       const auto ci = static_cast<std::size_t>(ev.contact_agent);
       const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(ci) : nullptr;

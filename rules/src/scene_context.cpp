@@ -184,6 +184,15 @@ std::vector<Eigen::Vector2d> clip_to_convex(const std::vector<Eigen::Vector2d>& 
 
 }  // namespace detail
 
+Aabb aabb_of(const std::vector<Aabb>& boxes) {
+  Aabb a;
+  for (const Aabb& b : boxes) {
+    a.expand(b.min);
+    a.expand(b.max);
+  }
+  return a;
+}
+
 std::vector<Aabb> window_aabbs(const std::vector<OrientedBox>& boxes, std::size_t per_window) {
   std::vector<Aabb> out;
   for (std::size_t k0 = 0; k0 + 1 < boxes.size(); k0 += per_window) {
@@ -401,12 +410,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
     }
     c.agents_.push_back(std::move(g));
     c.windows_.push_back(window_aabbs(track.boxes, static_cast<std::size_t>(ro.sample_us / ro.substep_us)));
-    Aabb all;
-    for (const Aabb& w : c.windows_.back()) {
-      all.expand(w.min);
-      all.expand(w.max);
-    }
-    c.window_unions_.push_back(all);
+    c.window_unions_.push_back(aabb_of(c.windows_.back()));
     c.tracks_.push_back(std::move(track));
   }
   c.dynamic_field_ = std::make_unique<cf::geometry::ObstacleField>(std::move(dyn_tracks), ro.substep_us);

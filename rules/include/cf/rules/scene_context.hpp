@@ -33,6 +33,8 @@ struct Aabb {
 };
 Aabb aabb_of(const std::vector<Eigen::Vector2d>& pts);
 Aabb aabb_of(const cf::geometry::OrientedBox& box);
+/// The union of boxes (empty for none).
+Aabb aabb_of(const std::vector<Aabb>& boxes);
 /// One bounding box per window of `per_window` dense steps (boxes k0 .. k0 + per_window inclusive).
 std::vector<Aabb> window_aabbs(const std::vector<cf::geometry::OrientedBox>& boxes, std::size_t per_window);
 
