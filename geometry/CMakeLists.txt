@@ -10,6 +10,7 @@ add_library(cf_geometry
   src/interval.cpp
   src/line_gap.cpp
   src/obstacles.cpp
+  src/track_ttc.cpp
   src/rollout.cpp
   src/segment_tree.cpp
   src/weld.cpp)

@@ -535,7 +535,7 @@ SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds
   // Pedestrian / cyclist conflict zones.
   c.build_crosswalk_zones(scene, t);
   c.build_swept_path_zones(scene, t);
-  c.build_sample_rows();
+  c.build_sample_rows(t);
   return c;
 }
 
@@ -586,14 +586,38 @@ void SceneContext::build_crosswalk_zones(const cf::scene::Scene& scene, const Th
   }
 }
 
-void SceneContext::build_sample_rows() {
+Aabb track_span(const BoxTrack& track, const std::vector<Aabb>& windows, std::int64_t t_from_us, std::int64_t t_to_us,
+                std::int64_t sample_us, std::int64_t substep_us) {
+  Aabb a;
+  const std::int64_t t_last_us = static_cast<std::int64_t>(track.boxes.size() - 1) * substep_us;
+  for (std::size_t w = static_cast<std::size_t>(t_from_us / sample_us);
+       w < windows.size() && static_cast<std::int64_t>(w) * sample_us <= t_to_us; ++w) {
+    a.expand(windows[w].min);
+    a.expand(windows[w].max);
+  }
+  if (t_to_us > t_last_us || windows.empty()) {
+    for (const std::int64_t t : {std::max(t_from_us, t_last_us), t_to_us}) {
+      const Aabb b = aabb_of(cf::geometry::box_on_track(track, t, substep_us));
+      a.expand(b.min);
+      a.expand(b.max);
+    }
+  }
+  return a;
+}
+
+void SceneContext::build_sample_rows(const Thresholds& t) {
   std::size_t n = 0;
   for (const auto& tr : tracks_) n = std::max(n, tr.boxes.size());
   const std::size_t per = static_cast<std::size_t>(sample_us_ / substep_us_);
+  const auto reach_us = static_cast<std::int64_t>(std::ceil(t.ttc.projection_horizon_s * 1e6));
   for (std::size_t k = 0; k < n; k += per) {
     AgentSampleRow row;
-    for (auto* v : {&row.cx, &row.cy, &row.vx, &row.vy, &row.radius}) v->reserve(tracks_.size());
-    for (const auto& tr : tracks_) {
+    for (auto* v : {&row.cx, &row.cy, &row.vx, &row.vy, &row.radius, &row.span_min_x, &row.span_min_y, &row.span_max_x,
+                    &row.span_max_y})
+      v->reserve(tracks_.size());
+    const auto t_us = static_cast<std::int64_t>(k) * substep_us_;
+    for (std::size_t i = 0; i < tracks_.size(); ++i) {
+      const auto& tr = tracks_[i];
       const OrientedBox& b = tr.boxes[std::min(k, tr.boxes.size() - 1)];
       const Eigen::Vector2d& v = tr.velocity_mps[std::min(k, tr.velocity_mps.size() - 1)];
       row.cx.push_back(b.center.x());
@@ -601,6 +625,11 @@ void SceneContext::build_sample_rows() {
       row.vx.push_back(v.x());
       row.vy.push_back(v.y());
       row.radius.push_back(std::hypot(b.half_length_m, b.half_width_m));
+      const Aabb span = track_span(tr, windows_[i], t_us, t_us + reach_us, sample_us_, substep_us_);
+      row.span_min_x.push_back(span.min.x());
+      row.span_min_y.push_back(span.min.y());
+      row.span_max_x.push_back(span.max.x());
+      row.span_max_y.push_back(span.max.y());
     }
     sample_rows_.push_back(std::move(row));
   }

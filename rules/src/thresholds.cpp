@@ -43,6 +43,7 @@ const std::vector<FieldSpec>& field_table() {
        kInf},
       {"ttc", "stationary_speed_mps", &dbl<&Thresholds::ttc, &TtcConfig::stationary_speed_mps>, nullptr, 0, false,
        kInf},
+      {"ttc", "logged_agents", nullptr, &i64<&Thresholds::ttc, &TtcConfig::logged_agents>, 0, false, 1},
       {"drivable_area", "margin_m", &dbl<&Thresholds::drivable_area, &DrivableAreaConfig::margin_m>, nullptr, 0,
        false, kInf},
       {"solid_boundary", "min_distance_m", &dbl<&Thresholds::solid_boundary, &SolidBoundaryConfig::min_distance_m>,

@@ -1,13 +1,18 @@
-// safety.ttc (Algorithm 1 line 10, "TTC < 1.50 s"): at every rollout sample (0.5 s), the ego box and each
-// relevant agent box are projected forward at constant velocity along their headings in steps of
-// thresholds.ttc.step_s up to thresholds.ttc.projection_horizon_s; the first overlap time is the TTC
-// (cf::geometry::time_to_collision). The minimum over samples and agents must be >= min_ttc_s.
+// safety.ttc (Algorithm 1 line 10, "TTC < 1.50 s"): at every rollout sample (0.5 s) where the ego moves, the ego
+// box is projected forward at constant velocity in steps of thresholds.ttc.step_s up to
+// thresholds.ttc.projection_horizon_s and compared with each relevant agent; the first overlap time is the TTC,
+// the minimum over samples and agents must be >= min_ttc_s. How the agent moves in the projection:
+// - ttc.logged_agents = 1 (default, NAVSIM's TTC): an agent on its log is at its logged box at t + delta
+//   (cf::geometry::time_to_collision_along; constant velocity past the end of its track); a reactive follower
+//   (reactive.hpp) is projected at constant velocity from its reactive state at t;
+// - ttc.logged_agents = 0 (nuPlan's TTC): every agent projected at constant velocity from its state at t
+//   (cf::geometry::time_to_collision).
 // Relevant agents: all, except an agent BEHIND the ego (ego-frame x < 0) in the ego's own lane (a lane
 // containing the ego centre at t0 that is not a lane the candidate moves into, continued along successors and
 // predecessors for kOwnLaneChain_m: the same physical lane across lane seams). Lanes the candidate moves
 // into (intent.target_lane_id and every lane the rollout samples enter) keep vehicles approaching from behind.
 // No TTC is taken at a sample where the ego stands (|v| <= ttc.stationary_speed_mps): a standing ego drives
-// into no one. Reactive followers (reactive.hpp) are projected from their per-candidate states.
+// into no one.
 
 #include <algorithm>
 #include <cmath>
@@ -31,120 +36,242 @@ double closest_approach(const Eigen::Vector2d& p, const Eigen::Vector2d& v, doub
   return (p + t * v).norm();
 }
 
+// The lanes that make an agent behind the ego irrelevant: those containing the ego centre at t0 that the
+// candidate does not move into, continued along lane topology (the same physical lane across seams).
+struct OwnLanes {
+  std::vector<std::size_t> lanes;
+  bool ego_in_no_lane = false;  ///< then "own lane" is the ego's corridor
+};
+
+OwnLanes own_lanes(const CheckContext& ctx, std::vector<std::size_t>& tmp) {
+  const SceneContext& geo = ctx.geo;
+  const auto& states = ctx.rollout.states;
+  std::vector<std::size_t> origin = detail::state_lanes(ctx, 0, tmp), entered;
+  if (ctx.intent.target_lane_id)
+    if (const auto li = geo.lane_by_id(*ctx.intent.target_lane_id)) entered.push_back(*li);
+  for (std::size_t k = 0; k < states.size(); ++k)
+    for (const std::size_t li : detail::state_lanes(ctx, k, tmp))
+      if (std::find(origin.begin(), origin.end(), li) == origin.end()) entered.push_back(li);
+  const auto not_entered = [&](std::size_t li) { return std::find(entered.begin(), entered.end(), li) == entered.end(); };
+  OwnLanes out;
+  out.ego_in_no_lane = origin.empty();
+  for (const std::size_t li : origin)
+    if (not_entered(li)) out.lanes.push_back(li);
+  if (!out.lanes.empty()) {
+    const std::vector<std::size_t> chain = geo.lane_chain(out.lanes, detail::kOwnLaneChain_m);
+    out.lanes.clear();
+    for (const std::size_t li : chain)
+      if (not_entered(li)) out.lanes.push_back(li);
+  }
+  return out;
+}
+
+// own_lanes, computed when first asked for (only an agent behind the ego needs it).
+class LazyOwnLanes {
+ public:
+  explicit LazyOwnLanes(const CheckContext& ctx) : ctx_(ctx) {}
+  const OwnLanes& get(std::vector<std::size_t>& tmp) {
+    if (!value_) value_ = own_lanes(ctx_, tmp);
+    return *value_;
+  }
+
+ private:
+  const CheckContext& ctx_;
+  std::optional<OwnLanes> value_;
+};
+
+// An agent box behind the ego state (negative ego-frame x of its centre) in the ego's own lane never counts.
+bool behind_in_own_lane(const SceneContext& geo, LazyOwnLanes& lazy, const OrientedBox& e, const Eigen::Vector2d& ex,
+                        const OrientedBox& b, std::vector<std::size_t>& tmp) {
+  const Eigen::Vector2d rel = b.center - e.center;
+  if (rel.dot(ex) >= 0) return false;
+  const OwnLanes& own = lazy.get(tmp);
+  if (own.ego_in_no_lane) {
+    const Eigen::Vector2d ey(-ex.y(), ex.x());
+    return std::abs(rel.dot(ey)) <= e.half_width_m + b.half_width_m;
+  }
+  geo.lanes_at(b.center, tmp);
+  for (const std::size_t li : tmp)
+    if (std::find(own.lanes.begin(), own.lanes.end(), li) != own.lanes.end()) return true;
+  return false;
+}
+
+// The running minimum over samples and agents, the agent that first reached it and the first failing sample.
+struct TtcMinimum {
+  double best = detail::kInf;
+  int agent = -1;
+  std::optional<std::int64_t> first;
+  void add(double ttc, std::size_t i, std::int64_t t_us, const Thresholds& t) {
+    if (ttc < best) {
+      best = ttc;
+      agent = static_cast<int>(i);
+    }
+    if (detail::ttc_fails(ttc, t) && !first) first = t_us;
+  }
+};
+
+// Each agent's track for this candidate: its reactive one where it has one, else its log.
+struct CandidateTracks {
+  std::vector<const cf::geometry::BoxTrack*> track;
+  std::vector<char> reactive;
+  explicit CandidateTracks(const CheckContext& ctx) {
+    const std::size_t n = ctx.geo.agents().size();
+    track.resize(n);
+    reactive.assign(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+      const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(i) : nullptr;
+      track[i] = rt ? &rt->track : &ctx.geo.agent_track(i);
+      reactive[i] = rt != nullptr;
+    }
+  }
+};
+
+// An agent projected at constant velocity from its state at dense state k of its track (nuPlan's TTC), or
+// nullopt when the projections never overlap or relevant() (asked only of agents the broad phase keeps) says the
+// agent does not count. `row` is the scene's table at k (nullptr: read the track).
+template <class Relevant>
+std::optional<double> constant_velocity_pair(const TtcConfig& tc, const OrientedBox& e, const Eigen::Vector2d& ve,
+                                             double re, const cf::geometry::BoxTrack& track, const AgentSampleRow* row,
+                                             std::size_t i, std::size_t k, const Relevant& relevant) {
+  // The agent's centre, velocity and bounding radius at k: from the table, else from its track.
+  Eigen::Vector2d cb, vb;
+  double rb;
+  const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
+  if (row != nullptr) {
+    cb = {row->cx[i], row->cy[i]};
+    vb = {row->vx[i], row->vy[i]};
+    rb = row->radius[i];
+  } else {
+    cb = b.center;
+    vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
+    rb = std::hypot(b.half_length_m, b.half_width_m);
+  }
+  const Eigen::Vector2d rel = cb - e.center;
+  // Cheap broad phase first. The relative centre moves along the segment rel + [0, horizon] (vb - ve): where the
+  // segment's bounding box misses the square of half side re + rb by more than any rounding, so does the segment
+  // the disk, and the closest approach exceeds re + rb (the test after it would skip the agent too).
+  const Eigen::Vector2d end = rel + tc.projection_horizon_s * (vb - ve);
+  const double reach = (re + rb) * (1.0 + 1e-9) + 1e-9;
+  if (std::min(rel.x(), end.x()) > reach || std::max(rel.x(), end.x()) < -reach ||
+      std::min(rel.y(), end.y()) > reach || std::max(rel.y(), end.y()) < -reach)
+    return std::nullopt;
+  if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) return std::nullopt;
+  if (!relevant()) return std::nullopt;
+  return cf::geometry::time_to_collision(e, ve, b, vb, tc.projection_horizon_s, tc.step_s);
+}
+
+// nuPlan's form (ttc.logged_agents = 0): at each sample both boxes are projected at constant velocity, the
+// agent from its state (heading, speed) at that sample.
+void constant_velocity_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m) {
+  const auto& tc = ctx.thresholds.ttc;
+  const SceneContext& geo = ctx.geo;
+  const CandidateTracks tracks(ctx);
+  std::vector<std::size_t> tmp;
+  for (const auto& s : ctx.rollout.states) {
+    if (s.t_us % geo.sample_us() != 0) continue;
+    if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
+    const OrientedBox& e = s.box;
+    const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
+    const Eigen::Vector2d ex(ce, se);
+    const Eigen::Vector2d ve = s.speed_mps * ex;
+    const double re = std::hypot(e.half_length_m, e.half_width_m);
+    const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
+    const AgentSampleRow* row = geo.agent_sample_row(k);
+    for (std::size_t i = 0; i < tracks.track.size(); ++i) {
+      const auto& track = *tracks.track[i];
+      const auto relevant = [&] {
+        return !behind_in_own_lane(geo, own, e, ex, track.boxes[std::min(k, track.boxes.size() - 1)], tmp);
+      };
+      const auto ttc = constant_velocity_pair(tc, e, ve, re, track, tracks.reactive[i] ? nullptr : row, i, k, relevant);
+      if (ttc) m.add(*ttc, i, s.t_us, ctx.thresholds);
+    }
+  }
+}
+
+// NAVSIM's form (ttc.logged_agents = 1, the default): at each sample the ego box is projected at constant
+// velocity, and each agent on its log is where the log puts it at the same time (past the log's end at constant
+// velocity from its last state); a reactive follower is projected at constant velocity from its reactive state.
+void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m) {
+  const auto& tc = ctx.thresholds.ttc;
+  const SceneContext& geo = ctx.geo;
+  const CandidateTracks tracks(ctx);
+  const auto step_us = static_cast<std::int64_t>(std::llround(tc.step_s * 1e6));
+  // The window broad phase holds where every projection time is a dense state (interpolated boxes may turn
+  // out of their states' boxes).
+  const bool on_grid = step_us > 0 && step_us % geo.substep_us() == 0;
+  std::vector<std::size_t> tmp;
+  for (const auto& s : ctx.rollout.states) {
+    if (s.t_us % geo.sample_us() != 0) continue;
+    if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
+    const OrientedBox& e = s.box;
+    const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
+    const Eigen::Vector2d ex(ce, se);
+    const Eigen::Vector2d ve = s.speed_mps * ex;
+    const double re = std::hypot(e.half_length_m, e.half_width_m);
+    // Only steps before the minimum so far can lower it (and every failing one is below it while none failed).
+    const double reach_s = std::min(tc.projection_horizon_s, m.best);
+    OrientedBox e_end = e;
+    e_end.center += ve * reach_s;
+    Aabb ego_span = aabb_of(e);
+    ego_span.expand(aabb_of(e_end).min);
+    ego_span.expand(aabb_of(e_end).max);
+    // 1e-5 m: far above the rounding of the boxes' corners, so a skipped agent cannot touch the ego.
+    ego_span.min -= Eigen::Vector2d::Constant(1e-5);
+    ego_span.max += Eigen::Vector2d::Constant(1e-5);
+    const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
+    // The scene's table holds each logged agent's bounding box over the whole projection from this sample.
+    const AgentSampleRow* row = on_grid ? geo.agent_sample_row(k) : nullptr;
+    for (std::size_t i = 0; i < tracks.track.size(); ++i) {
+      const auto& track = *tracks.track[i];
+      const auto relevant = [&] {
+        return !behind_in_own_lane(geo, own, e, ex, cf::geometry::box_on_track(track, s.t_us, geo.substep_us()), tmp);
+      };
+      std::optional<double> ttc;
+      if (tracks.reactive[i]) {
+        // A follower the candidate makes react: its reaction is what the TTC measures the time for, so it is
+        // projected from its reactive state at the sample (its reactive future is judged by
+        // safety.follower_braking and safety.clearance).
+        ttc = constant_velocity_pair(tc, e, ve, re, track, nullptr, i, k, relevant);
+      } else {
+        if (row != nullptr && (row->span_min_x[i] > ego_span.max.x() || row->span_max_x[i] < ego_span.min.x() ||
+                               row->span_min_y[i] > ego_span.max.y() || row->span_max_y[i] < ego_span.min.y()))
+          continue;
+        if (!relevant()) continue;
+        ttc = cf::geometry::time_to_collision_along(e, ve, track, s.t_us, geo.substep_us(), tc.projection_horizon_s,
+                                                    tc.step_s, m.best);
+      }
+      if (!ttc) continue;
+      m.add(*ttc, i, s.t_us, ctx.thresholds);
+    }
+  }
+}
+
 class TtcRule final : public Rule {
  public:
   std::string_view name() const override { return detail::kTtc; }
 
   RuleResult check(const CheckContext& ctx) const override {
-    const auto& tc = ctx.thresholds.ttc;
-    RuleResult r = detail::make_result(name(), tc.min_ttc_s, "s");
+    RuleResult r = detail::make_result(name(), ctx.thresholds.ttc.min_ttc_s, "s");
     const SceneContext& geo = ctx.geo;
     if (geo.agents().empty()) {
       r.detail = "no agents";
       return r;
     }
-    const auto& states = ctx.rollout.states;
-    // Own lanes and lanes moved into.
-    std::vector<std::size_t> origin, entered, tmp;
-    origin = detail::state_lanes(ctx, 0, tmp);
-    if (ctx.intent.target_lane_id)
-      if (const auto li = geo.lane_by_id(*ctx.intent.target_lane_id)) entered.push_back(*li);
-    for (std::size_t k = 0; k < states.size(); ++k) {
-      for (const std::size_t li : detail::state_lanes(ctx, k, tmp))
-        if (std::find(origin.begin(), origin.end(), li) == origin.end()) entered.push_back(li);
-    }
-    std::vector<std::size_t> own;
-    for (const std::size_t li : origin)
-      if (std::find(entered.begin(), entered.end(), li) == entered.end()) own.push_back(li);
-    if (!own.empty()) {
-      std::vector<std::size_t> chain = geo.lane_chain(own, detail::kOwnLaneChain_m);
-      own.clear();
-      for (const std::size_t li : chain)
-        if (std::find(entered.begin(), entered.end(), li) == entered.end()) own.push_back(li);
-    }
-    const bool ego_in_no_lane = origin.empty();
-
-    double best = detail::kInf;
-    int best_agent = -1;
-    std::optional<std::int64_t> first;
-    // Each agent's track for this candidate (its reactive one where it has one), looked up once. The others are
-    // read from the scene's table of agent sample states (the same values as their tracks give).
-    const std::size_t n_agents = geo.agents().size();
-    std::vector<const cf::geometry::BoxTrack*> tracks(n_agents);
-    std::vector<char> reactive(n_agents, 0);
-    for (std::size_t i = 0; i < n_agents; ++i) {
-      const ReactiveTrack* rt = ctx.overlay ? ctx.overlay->find(i) : nullptr;
-      tracks[i] = rt ? &rt->track : &geo.agent_track(i);
-      reactive[i] = rt != nullptr;
-    }
-    for (const auto& s : states) {
-      if (s.t_us % geo.sample_us() != 0) continue;
-      if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
-      const OrientedBox& e = s.box;
-      const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
-      const Eigen::Vector2d ex(ce, se);
-      const Eigen::Vector2d ve = s.speed_mps * ex;
-      const double re = std::hypot(e.half_length_m, e.half_width_m);
-      const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
-      const AgentSampleRow* row = geo.agent_sample_row(k);
-      for (std::size_t i = 0; i < n_agents; ++i) {
-        // The agent's centre, velocity and bounding radius at k: from the table, else (a reactive track, or k
-        // outside the table) from its track.
-        Eigen::Vector2d cb, vb;
-        double rb;
-        if (row != nullptr && !reactive[i]) {
-          cb = {row->cx[i], row->cy[i]};
-          vb = {row->vx[i], row->vy[i]};
-          rb = row->radius[i];
-        } else {
-          const auto& track = *tracks[i];
-          const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
-          cb = b.center;
-          vb = track.velocity_mps[std::min(k, track.velocity_mps.size() - 1)];
-          rb = std::hypot(b.half_length_m, b.half_width_m);
-        }
-        const Eigen::Vector2d rel = cb - e.center;
-        // Cheap broad phase first (the tests only skip the agent, so their order does not matter). The relative
-        // centre moves along the segment rel + [0, horizon] (vb - ve): where the segment's bounding box misses the
-        // square of half side re + rb by more than any rounding, so does the segment the disk, and the closest
-        // approach exceeds re + rb (the test after it would skip the agent too).
-        const Eigen::Vector2d end = rel + tc.projection_horizon_s * (vb - ve);
-        const double reach = (re + rb) * (1.0 + 1e-9) + 1e-9;
-        if (std::min(rel.x(), end.x()) > reach || std::max(rel.x(), end.x()) < -reach ||
-            std::min(rel.y(), end.y()) > reach || std::max(rel.y(), end.y()) < -reach)
-          continue;
-        if (closest_approach(rel, vb - ve, tc.projection_horizon_s) > re + rb) continue;
-        const auto& track = *tracks[i];
-        const OrientedBox& b = track.boxes[std::min(k, track.boxes.size() - 1)];
-        if (rel.dot(ex) < 0) {  // behind the ego: skip when in the ego's own lane
-          bool in_own = false;
-          if (ego_in_no_lane) {
-            const Eigen::Vector2d ey(-ex.y(), ex.x());
-            in_own = std::abs(rel.dot(ey)) <= e.half_width_m + b.half_width_m;
-          } else {
-            geo.lanes_at(b.center, tmp);
-            for (const std::size_t li : tmp) in_own = in_own || std::find(own.begin(), own.end(), li) != own.end();
-          }
-          if (in_own) continue;
-        }
-        const auto ttc = cf::geometry::time_to_collision(e, ve, b, vb, tc.projection_horizon_s, tc.step_s);
-        if (!ttc) continue;
-        if (*ttc < best) {
-          best = *ttc;
-          best_agent = static_cast<int>(i);
-        }
-        if (detail::ttc_fails(*ttc, ctx.thresholds) && !first) first = s.t_us;
-      }
-    }
-    r.measured = best;
-    if (best_agent >= 0) r.ids.push_back(geo.agents()[static_cast<std::size_t>(best_agent)].id);
-    if (detail::ttc_fails(best, ctx.thresholds)) {
+    LazyOwnLanes own(ctx);
+    TtcMinimum m;
+    if (ctx.thresholds.ttc.logged_agents)
+      logged_track_ttc(ctx, own, m);
+    else
+      constant_velocity_ttc(ctx, own, m);
+    r.measured = m.best;
+    if (m.agent >= 0) r.ids.push_back(geo.agents()[static_cast<std::size_t>(m.agent)].id);
+    if (detail::ttc_fails(m.best, ctx.thresholds)) {
       r.verdict = Verdict::kFail;
-      r.first_violation_us = first;
+      r.first_violation_us = m.first;
       r.detail = "predicted collision with " + r.ids.front();
     } else {
       r.verdict = Verdict::kPass;
-      r.detail = best_agent >= 0 ? "closest predicted collision with " + r.ids.front() : "no predicted collision";
+      r.detail = m.agent >= 0 ? "closest predicted collision with " + r.ids.front() : "no predicted collision";
     }
     return r;
   }

@@ -39,7 +39,8 @@ TEST(Thresholds, SchemaDefaultsEqualStructDefaults) {
       EXPECT_TRUE(fdef.contains("unit"));
       // Integer fields are the microsecond ones and the on/off switches; the canonical writer prints 15.0 as 15,
       // so only check that way.
-      const bool is_int = (key.size() > 3 && key.compare(key.size() - 3, 3, "_us") == 0) || key == "enabled" || key == "blocking";
+      const bool is_int = (key.size() > 3 && key.compare(key.size() - 3, 3, "_us") == 0) || key == "enabled" || key == "blocking" ||
+                          key == "logged_agents";
       EXPECT_EQ(fdef.at("type").get<std::string>(), is_int ? "integer" : "number");
       EXPECT_TRUE(canonical[group][key].is_number());
     }

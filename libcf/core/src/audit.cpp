@@ -279,9 +279,11 @@ Result<TupleRecord> parse_tuple_line(std::string_view line_text, const std::stri
   // Version 2 (reactive followers, safety.follower_braking, traffic.blocked_lane only for lane-entering
   // candidates, the fallback search) changed what some fields mean; version 1 records are still read and
   // re-derived from their own measurements. Version 3 writes "warn" where versions <= 2 wrote "fail" for an
-  // informative rule (comfort.nuplan, detail ending "(informative)"); such records are read as "warn".
-  if (!j["version"].is_number_integer() || j["version"].get<std::int64_t>() < 1 || j["version"].get<std::int64_t>() > 3)
-    c.error("/version", "unsupported tuple format version " + j["version"].dump() + " (this tool reads versions 1 to 3)");
+  // informative rule (comfort.nuplan, detail ending "(informative)"); such records are read as "warn". Version 4
+  // measures safety.ttc against the agents' logged boxes (ttc.logged_agents); older records keep their own
+  // measurements, which the thresholds digest tells apart.
+  if (!j["version"].is_number_integer() || j["version"].get<std::int64_t>() < 1 || j["version"].get<std::int64_t>() > 4)
+    c.error("/version", "unsupported tuple format version " + j["version"].dump() + " (this tool reads versions 1 to 4)");
   if (auto s = get_string(c, j, "", "tuple_id")) t.tuple_id = *s;
   if (auto s = get_string(c, j, "", "scene_id")) t.scene_id = *s;
   if (auto s = get_string(c, j, "", "thresholds_digest")) t.thresholds_digest = *s;

@@ -294,7 +294,7 @@ SceneTuples Generator::run(const scene::Scene& sc) const {
     // json_string / format_number results.
     std::string j;
     j.reserve(common.size() + tail.size() + (t.fallback_used ? fallback_block.size() : 0) + 8192);
-    j += "{\"format\":\"cfgen.tuple\",\"version\":3,\"tuple_id\":";
+    j += "{\"format\":\"cfgen.tuple\",\"version\":4,\"tuple_id\":";
     append_json_string(j, sc.id + "#" + std::to_string(index) + ":" + t.class_id);
     j += common;
     j += ",\"instruction\":{\"text\":";

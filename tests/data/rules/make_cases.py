@@ -207,6 +207,27 @@ s = base_scene("ttc_moving_oncoming", ego_v=0.5); s["agents"] = [agent("oncoming
 case(R, "creeping_ego", "the same at 0.5 m/s: TTC counts", s, straight(0, 0, 0.5),
      {"verdict": "fail", "first_violation_us": 0})
 
+# An agent alongside in l2 drifts towards l1 at t0 (2 m/s sideways) and straightens out again in its log (at most
+# 0.6 m sideways). Projected at constant velocity from t0 (nuPlan's TTC) it enters the ego's lane within 1 s; its
+# logged boxes (NAVSIM's TTC, the default) never come near the ego.
+def drifting_agent():
+    ts, poses, vs = [], [], []
+    for t in range(0, 4000001, 100000):
+        tt = t * 1e-6
+        y = 3.5 - 0.6 * (1.0 - math.exp(-tt / 0.3))
+        dy = -2.0 * math.exp(-tt / 0.3)
+        ts.append(t)
+        poses.append([3.0 + 10.0 * tt, y, math.atan2(dy, 10.0)])
+        vs.append(math.hypot(10.0, dy))
+    return {"id": "drifter", "class": "vehicle", "length_m": 4.5, "width_m": 1.8,
+            "trajectory": {"t_us": ts, "poses": poses, "speed_mps": vs}}
+s = base_scene("ttc_drift_logged"); s["agents"] = [drifting_agent()]
+case(R, "logged_agent_straightens", "a car drifting towards the ego lane at t0 straightens out in its log", s,
+     straight(0, 0, 10), {"verdict": "pass", "measured": None, "first_violation_us": None})
+s = base_scene("ttc_drift_constant_velocity"); s["agents"] = [drifting_agent()]
+case(R, "constant_velocity_agent_drifts", "the same car projected at constant velocity from t0 (nuPlan's TTC)", s,
+     straight(0, 0, 10), {"verdict": "fail", "first_violation_us": 0}, thresholds={"ttc": {"logged_agents": 0}})
+
 # ---------------------------------------------------------------- safety.follower_braking (4.05 m/s^2)
 # A follower in l1 behind the ego (logged: constant speed) reacts with IDM once the ego is in its corridor
 # ahead (here from t0) and can only be slower than its log. follower_braking() below is an independent

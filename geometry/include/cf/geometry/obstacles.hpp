@@ -89,4 +89,20 @@ std::optional<double> time_to_collision(const OrientedBox& ego, const Eigen::Vec
                                         const OrientedBox& other, const Eigen::Vector2d& other_velocity_mps,
                                         double horizon_s, double step_s);
 
+/// The box of a dense track (state k at t = k * substep_us) at time t_us: state k exactly on the grid,
+/// interpolate_box between the two states around t, the first state for t <= 0, and beyond the last state that
+/// state translated at its velocity (constant velocity past the end of a log). Throws GeometryError for an empty
+/// track, velocities not one per box, or substep_us <= 0.
+OrientedBox box_on_track(const BoxTrack& track, std::int64_t t_us, std::int64_t substep_us);
+
+/// Time to collision against a track (NAVSIM's form): the ego box translated along its velocity by
+/// delta = j * step_s, the other object at box_on_track(other, t_us + delta), for j = 0, 1, ... while
+/// delta <= horizon_s and delta < below_s (a bound the caller already holds: later steps cannot lower it).
+/// Returns the first such delta at which the boxes overlap (touching within tolerance::kOnBoundary_m counts),
+/// or nullopt. step_s is rounded to whole microseconds for the track times.
+std::optional<double> time_to_collision_along(const OrientedBox& ego, const Eigen::Vector2d& ego_velocity_mps,
+                                              const BoxTrack& other, std::int64_t t_us, std::int64_t substep_us,
+                                              double horizon_s, double step_s,
+                                              double below_s = std::numeric_limits<double>::infinity());
+
 }  // namespace cf::geometry

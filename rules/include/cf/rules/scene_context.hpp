@@ -91,12 +91,22 @@ struct AgentGeo {
   cf::geometry::OrientedBox box_t0;
 };
 
-/// The agents at one sample time (safety.ttc's table): per agents() entry, the box centre, the velocity and the
+/// The agents at one sample time t (safety.ttc's table): per agents() entry, the box centre, the velocity and the
 /// bounding radius hypot(half length, half width), one array per quantity so that the rule's broad phase over
-/// all agents reads them in order.
+/// all agents reads them in order; and the bounding box of the agent's logged boxes over the TTC projection
+/// [t, t + ttc.projection_horizon_s] (track_span).
 struct AgentSampleRow {
   std::vector<double> cx, cy, vx, vy, radius;
+  std::vector<double> span_min_x, span_min_y, span_max_x, span_max_y;
 };
+
+/// The bounding box of a dense track's boxes over [t_from_us, t_to_us] (t_from_us >= 0): the union of the
+/// sample windows (`windows`, window_aabbs of the track with per_window = sample / substep) that meet the
+/// interval, and past the track's last state that state's box swept at its velocity (box_on_track's
+/// constant-velocity continuation). Contains box_on_track(track, t) for every t in the interval that is a
+/// multiple of substep_us.
+Aabb track_span(const cf::geometry::BoxTrack& track, const std::vector<Aabb>& windows, std::int64_t t_from_us,
+                std::int64_t t_to_us, std::int64_t sample_us, std::int64_t substep_us);
 
 /// Precomputed per-scene geometry. Build with `SceneContext::build`; the scene must outlive nothing here
 /// (all data is copied), but the context is only meaningful for the scene and thresholds it was built from.
@@ -177,7 +187,7 @@ class SceneContext {
   std::vector<std::vector<Aabb>> windows_;      ///< per agents() entry, per sample interval
   std::vector<Aabb> window_unions_;             ///< per agents() entry, the union of its windows
   std::vector<AgentSampleRow> sample_rows_;     ///< per sample time j (dense state j * sample / substep)
-  void build_sample_rows();
+  void build_sample_rows(const Thresholds& t);
   std::unique_ptr<cf::geometry::ObstacleField> dynamic_field_;
   std::unique_ptr<cf::geometry::ObstacleField> static_field_;
   std::vector<std::size_t> dynamic_agents_;

@@ -41,6 +41,10 @@ struct TtcConfig {
   double stationary_speed_mps = 0.05;   ///< no TTC is taken at a sample where |ego speed| <= this (a standing ego
                                         ///< cannot drive into anyone; nuPlan's stopped-speed threshold 0.05 m/s),
                                         ///< structural
+  std::int64_t logged_agents = 1;       ///< 1: each agent at its own track's state at t + delta (its log or its
+                                        ///< reactive track; constant velocity past the track's end): NAVSIM's
+                                        ///< TTC. 0: the agent projected at constant velocity from its state at t:
+                                        ///< nuPlan's. Not in the paper, structural
 };
 
 /// map.drivable_area: footprint inside the drivable area shrunk by a margin.
