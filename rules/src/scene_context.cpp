@@ -347,20 +347,24 @@ void SceneContext::lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& 
 std::optional<std::size_t> SceneContext::best_lane_at(const Eigen::Vector2d& q, double yaw_rad) const {
   std::vector<std::size_t> in;
   lanes_at(q, in);
-  std::optional<std::size_t> best;
+  // Direction differences within kHeadingTie_rad of the smallest are ties, and the lower index (= lower id) wins:
+  // parallel lanes whose directions are equal in one frame differ by rounding (~1e-9 rad at coordinates of 4e6 m)
+  // in a moved one, and a point on their shared boundary must pick the same lane in both.
+  constexpr double kHeadingTie_rad = 1e-7;
+  std::vector<double> diffs(in.size(), detail::kInf);
   double best_diff = detail::kInf;
-  for (const std::size_t i : in) {
-    const auto& lane = lanes_[i];
+  for (std::size_t j = 0; j < in.size(); ++j) {
+    const auto& lane = lanes_[in[j]];
     if (!lane.frame) continue;
     const double h = lane.frame->heading_at_projection(q);
     double diff = std::abs(wrap_angle(yaw_rad - h));
     if (lane.bidirectional) diff = std::min(diff, std::numbers::pi - diff);
-    if (diff < best_diff) {  // strict: the lower index (= lower id) wins ties
-      best_diff = diff;
-      best = i;
-    }
+    diffs[j] = diff;
+    best_diff = std::min(best_diff, diff);
   }
-  return best;
+  for (std::size_t j = 0; j < in.size(); ++j)
+    if (diffs[j] <= best_diff + kHeadingTie_rad) return in[j];  // `in` is ascending
+  return std::nullopt;
 }
 
 SceneContext SceneContext::build(const cf::scene::Scene& scene, const Thresholds& t) {

@@ -163,7 +163,8 @@ class SceneContext {
   /// frame: q within tolerance::kOnBoundary_m of a lane outline is in that lane.
   void lanes_at(const Eigen::Vector2d& q, std::vector<std::size_t>& out) const;
   /// Among lanes containing q, the one whose direction is closest to `yaw_rad` (bidirectional lanes
-  /// match either way); ties broken by lane id. nullopt when q is in no lane.
+  /// match either way); ties (directions within 1e-7 rad of the closest: rounding in a moved frame) broken by
+  /// lane id. nullopt when q is in no lane.
   std::optional<std::size_t> best_lane_at(const Eigen::Vector2d& q, double yaw_rad) const;
 
   /// `lanes` (indices into lanes()) plus every lane reachable from them along successors and predecessors
