@@ -45,26 +45,35 @@ double rect_hull_distance(const std::array<Eigen::Vector2d, 8>& pts, double hl, 
 }
 }  // namespace
 
+namespace {
+/// The relative state of the two footprints (frames at the same f).
+void fill_relative(const BoxFrame& fe, const BoxFrame& fa, RelativeState& rel) {
+  const auto c = fe.corners();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d w = c[i] - fa.center;
+    rel.ego_corners[i] = Eigen::Vector2d(fa.ax.dot(w), fa.ay.dot(w));
+  }
+  rel.agent_hl = fa.hl;
+  rel.agent_hw = fa.hw;
+  const auto ca = fa.corners();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d w = ca[i] - fe.center;
+    rel.agent_corners[i] = Eigen::Vector2d(fe.ax.dot(w), fe.ay.dot(w));
+  }
+  rel.ego_hl = fe.hl;
+  rel.ego_hw = fe.hw;
+  rel.center_distance = (fe.center - fa.center).norm();
+}
+}  // namespace
+
 double IntervalPair::at(double f, RelativeState* rel) const {
   const BoxFrame fe(interpolate_box(e0, e1, f)), fa(interpolate_box(a0, a1, f));
-  if (rel) {
-    const auto c = fe.corners();
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector2d w = c[i] - fa.center;
-      rel->ego_corners[i] = Eigen::Vector2d(fa.ax.dot(w), fa.ay.dot(w));
-    }
-    rel->agent_hl = fa.hl;
-    rel->agent_hw = fa.hw;
-    const auto ca = fa.corners();
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector2d w = ca[i] - fe.center;
-      rel->agent_corners[i] = Eigen::Vector2d(fe.ax.dot(w), fe.ay.dot(w));
-    }
-    rel->ego_hl = fe.hl;
-    rel->ego_hw = fe.hw;
-    rel->center_distance = (fe.center - fa.center).norm();
-  }
+  if (rel) fill_relative(fe, fa, *rel);
   return distance(fe, fa);
+}
+
+void IntervalPair::relative_at(double f, RelativeState& rel) const {
+  fill_relative(BoxFrame(interpolate_box(e0, e1, f)), BoxFrame(interpolate_box(a0, a1, f)), rel);
 }
 
 double IntervalPair::disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0,
@@ -242,9 +251,17 @@ double IntervalPair::translation_argmin() const {
 }
 
 namespace {
-/// Margin of the dual bound's exact pruning: far above the rounding of the distances it is compared with (their
-/// coordinates are differences of map coordinates: 1e-10 m at 1e6 m), far below the search accuracy.
+/// Margin of the axis bounds and the hull ceilings (which decide as the hulls would): far above the rounding of the
+/// distances they are compared with (their coordinates are differences of map coordinates: 1e-10 m at 1e6 m), far
+/// below the search accuracy.
 constexpr double kExactPrune_m = 1e-8;
+}  // namespace
+
+namespace {
+/// The polish stops once its bracket holds the basin's minimum to this (m): a tenth of the search accuracy
+/// (tolerance::kContinuousMin_m), far below any margin that matters, and ~20 fewer distance evaluations than
+/// bracketing the time to 1e-12.
+constexpr double kPolish_m = 1e-7;
 }  // namespace
 
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
@@ -261,8 +278,8 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
   Node stack[64];
   int top = 0;
   stack[top] = {0.0, d0, 1.0, d1, {}, {}};
-  p.at(0.0, &stack[top].r0);
-  p.at(1.0, &stack[top].r1);
+  p.relative_at(0.0, stack[top].r0);  // d0, d1 are the caller's
+  p.relative_at(1.0, stack[top].r1);
   ++top;
   constexpr double kMinWidth = 1e-9;  // of the interval: far below any time resolution (0.1 ns per 0.1 s)
   while (top > 0) {
@@ -278,13 +295,11 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
         (!(p.hull_bound_ceiling(w, nd.r0, nd.r1) < limit - kExactPrune_m) && p.hull_bound(w, nd.r0, nd.r1) >= limit))
       continue;
-    // The dual bounds drop only a node that cannot hold a value below the target (not merely one within the
-    // accuracy of it): searching such a node never lowers best (nor the target), so the search visits the
-    // same values in the same order as without these bounds and returns the same best and best_f, bit for bit.
-    // (A ceiling below the target: the dual hull bound is below target + kExactPrune_m, no need to compute it.)
-    if (p.dual_axis_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m ||
-        (!(p.dual_hull_bound_ceiling(w, nd.r0, nd.r1) < target) &&
-         p.dual_hull_bound(w, nd.r0, nd.r1) >= target + kExactPrune_m))
+    // The dual bounds likewise (same tests with the roles swapped): a node whose dual bound is within the
+    // accuracy of the target holds no value more than accuracy_m below it.
+    if (p.dual_axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
+        (!(p.dual_hull_bound_ceiling(w, nd.r0, nd.r1) < limit - kExactPrune_m) &&
+         p.dual_hull_bound(w, nd.r0, nd.r1) >= limit))
       continue;
     const double fm = 0.5 * (nd.f0 + nd.f1);
     RelativeState rm;
@@ -314,7 +329,10 @@ void polish(const IntervalPair& p, double w, double& best, double& best_f) {
   double lo = std::max(0.0, best_f - w), hi = std::min(1.0, best_f + w);
   double x1 = hi - kG * (hi - lo), x2 = lo + kG * (hi - lo);
   double y1 = p.at(x1), y2 = p.at(x2);
-  for (int it = 0; it < 60 && hi - lo > 1e-12; ++it) {
+  // The minimum of the basin lies in [lo, hi] and d changes by at most lipschitz() per unit f: once the bracket is
+  // narrower than kPolish_m / lipschitz(), best is within kPolish_m of it.
+  const double stop_width = std::max(1e-12, kPolish_m / std::max(p.lipschitz(), 1e-300));
+  for (int it = 0; it < 60 && hi - lo > stop_width; ++it) {
     if (y1 <= y2) {
       hi = x2;
       x2 = x1;

@@ -28,6 +28,8 @@ class IntervalPair {
 
   /// d(f), and the relative state at f when `rel` is given.
   double at(double f, RelativeState* rel = nullptr) const;
+  /// The relative state at f alone (at()'s, without the distance).
+  void relative_at(double f, RelativeState& rel) const;
   /// |d(f) - d(g)| <= lipschitz() |f - g| (relative centre motion plus both boxes' corner arcs).
   double lipschitz() const { return lipschitz_; }
   /// Lower bound of d over the whole interval from the centre disks (centres move linearly).
@@ -89,16 +91,15 @@ class IntervalPair {
 
 /// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
 /// `best_f`) wherever an attained distance is below it: a sub-interval is dropped when a lower bound of d on
-/// it (the Lipschitz bound, then the hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
-/// for an "any value below stop_below" query, which returns as soon as one is found), or when the dual hull
-/// bound shows it holds no value below that at all (which changes nothing but the work: the same best, best_f
-/// and result as without the dual bound). Returns best < stop_below. Stops at once when best is 0 (no distance
-/// is lower).
+/// it (the Lipschitz bound, then the hull bound, then the dual hull bound) is within `accuracy_m` of `best` (of
+/// min(best, stop_below) for an "any value below stop_below" query, which returns as soon as one is found).
+/// Returns best < stop_below. Stops at once when best is 0 (no distance is lower).
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
                      double& best_f);
 
 /// Golden-section polish of a minimum found at best_f (within +-w): only ever lowers best, so the value stays
-/// an attained distance; it makes the result independent of which branch-and-bound node found the basin.
+/// an attained distance; it makes the result independent of which branch-and-bound node found the basin. It stops
+/// once the bracket holds the basin's minimum to 1e-7 m (lipschitz() times its width).
 void polish(const IntervalPair& p, double w, double& best, double& best_f);
 
 }  // namespace cf::geometry::detail
