@@ -250,6 +250,20 @@ double IntervalPair::translation_argmin() const {
   return d0 <= dm && d0 <= d1 ? 0.0 : d1 < dm ? 1.0 : (y1 <= y2 ? x1 : x2);
 }
 
+double IntervalPair::translation_axis_gap(const BoxFrame& fe, const Eigen::Vector2d& e1_center, const BoxFrame& fa,
+                                         const Eigen::Vector2d& a1_center) {
+  const Eigen::Vector2d r0 = fe.center - fa.center, r1 = e1_center - a1_center;
+  double gap = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector2d* u : {&fe.ax, &fe.ay, &fa.ax, &fa.ay}) {
+    const double p0 = r0.dot(*u), p1 = r1.dot(*u);
+    const double nearest = (p0 > 0.0 && p1 > 0.0) || (p0 < 0.0 && p1 < 0.0) ? std::min(std::abs(p0), std::abs(p1)) : 0.0;
+    const double reach = fe.hl * std::abs(fe.ax.dot(*u)) + fe.hw * std::abs(fe.ay.dot(*u)) +
+                         fa.hl * std::abs(fa.ax.dot(*u)) + fa.hw * std::abs(fa.ay.dot(*u));
+    gap = std::max(gap, nearest - reach);
+  }
+  return gap;
+}
+
 namespace {
 /// Margin of the axis bounds and the hull ceilings (which decide as the hulls would): far above the rounding of the
 /// distances they are compared with (their coordinates are differences of map coordinates: 1e-10 m at 1e6 m), far

@@ -75,6 +75,11 @@ class IntervalPair {
   double translation_min() const;
   /// Golden-section argmin of d (convex in that case), for the time of translation_min().
   double translation_argmin() const;
+  /// A lower bound of translation_min() without the hull (for is_translation() pairs; fe, fa: the frames of e0 and
+  /// a0): the largest over both boxes' four axes of the smallest gap between their projections over the interval
+  /// (the relative centre moves linearly, so its projection's smallest magnitude is at an end or 0).
+  static double translation_axis_gap(const BoxFrame& fe, const Eigen::Vector2d& e1_center, const BoxFrame& fa,
+                                     const Eigen::Vector2d& a1_center);
 
   const OrientedBox &e0, &e1, &a0, &a1;
 

@@ -196,6 +196,10 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
         continue;
       const detail::IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
       if (p.is_translation()) {
+        // The axis gap clearing best by more than rounding: translation_min() >= it is not below best either.
+        if (detail::IntervalPair::translation_axis_gap(ego.ef[k], es[k + 1].box.center, f.frames[i][k],
+                                                       boxes[k + 1].center) >= best + detail::kGapSlack_m)
+          continue;
         const double m = p.translation_min();
         if (m < best) {
           best = m;

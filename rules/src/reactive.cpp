@@ -100,24 +100,30 @@ using CornerSegments = std::array<std::size_t, 4>;
 constexpr CornerSegments kNoSegments{cf::geometry::FrenetFrame::kNoSegment, cf::geometry::FrenetFrame::kNoSegment,
                                      cf::geometry::FrenetFrame::kNoSegment, cf::geometry::FrenetFrame::kNoSegment};
 
-}  // namespace
+using Corners = std::array<Eigen::Vector2d, 4>;
 
-FollowerLead follower_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f,
-                           CornerSegments& seg) {
-  FollowerLead l;
-  // The corners lie within hl + hw (>= the half diagonal) of the centre: a box that far outside the corridor's
-  // bounding box has its corner box outside it too (the test below), so skip computing the corners.
+/// follower_lead's cheapest exact rejection: the corners lie within hl + hw (>= the half diagonal) of the centre,
+/// so a box that far outside the corridor's bounding box has its corner box outside it too.
+bool reach_outside(const FollowerGeo& f, const OrientedBox& ego) {
   const double reach = ego.half_length_m + ego.half_width_m + 1e-9;
-  if (ego.center.x() + reach < f.box_min.x() || ego.center.x() - reach > f.box_max.x() ||
-      ego.center.y() + reach < f.box_min.y() || ego.center.y() - reach > f.box_max.y())
-    return l;
-  const auto corners = ego.corners();
+  return ego.center.x() + reach < f.box_min.x() || ego.center.x() - reach > f.box_max.x() ||
+         ego.center.y() + reach < f.box_min.y() || ego.center.y() - reach > f.box_max.y();
+}
+
+/// The next one: the box of the corners (ego.corners()) outside the corridor's bounding box.
+bool corners_outside(const FollowerGeo& f, const Corners& corners) {
   Eigen::Vector2d lo = corners[0], hi = corners[0];
   for (const auto& p : corners) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  if (hi.x() < f.box_min.x() || lo.x() > f.box_max.x() || hi.y() < f.box_min.y() || lo.y() > f.box_max.y()) return l;
+  return hi.x() < f.box_min.x() || lo.x() > f.box_max.x() || hi.y() < f.box_min.y() || lo.y() > f.box_max.y();
+}
+
+/// follower_lead for an ego box that neither rejection above puts outside the corridor.
+FollowerLead lead_near_corridor(const FollowerGeo& f, const OrientedBox& ego, const Corners& corners, double ego_speed,
+                                double s_f, CornerSegments& seg) {
+  FollowerLead l;
   // Exact cheap rejection: |d| of the nearest projection is the distance to the (extended) path, which is
   // 1-Lipschitz, and a box that touches the strip |d| <= half width has its centre within half width + half
   // diagonal of the path (a straddling box contains a path point). One distance test instead of four
@@ -142,8 +148,9 @@ FollowerLead follower_lead(const FollowerGeo& f, const OrientedBox& ego, double 
   return l;
 }
 
-std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const OrientedBox& ego, double ego_speed,
-                                                double s_f, CornerSegments& seg) {
+/// follower_lead_bound on the ego box's corners (any within rounding of ego.corners(): the slack covers it).
+std::optional<FollowerLead> lead_bound(const FollowerGeo& f, const OrientedBox& ego, const Corners& corners,
+                                       double ego_speed, double s_f, CornerSegments& seg) {
   // Far above the rounding of every quantity compared (coordinates of 1e4 m: 1e-12 m), far below a gap that matters.
   constexpr double kSlack = 1e-6;
   const Polyline2& line = f.path.polyline();
@@ -158,10 +165,6 @@ std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const Orie
   const double sj = f.path.vertex_s(j);
   const Eigen::Vector2d pf = line[j] + ((s_f - sj) / (f.path.vertex_s(j + 1) - sj)) * (line[j + 1] - line[j]);
   double chord = detail::kInf;
-  const auto [c, sn] = cf::geometry::cos_sin(ego.yaw_rad);
-  const Eigen::Vector2d ex = ego.half_length_m * Eigen::Vector2d(c, sn), ey = ego.half_width_m * Eigen::Vector2d(-sn, c);
-  const std::array<Eigen::Vector2d, 4> corners{ego.center + ex + ey, ego.center - ex + ey, ego.center - ex - ey,
-                                               ego.center + ex - ey};  // ego.corners() up to rounding
   // rho >= the distance d_q from q to its projection P(s_q): for the rear corners (1, 2) the distance to a
   // segment, for the front ones that plus the box length (each is 2 hl from a rear corner; |d| is 1-Lipschitz).
   std::array<double, 4> rho{};
@@ -199,6 +202,19 @@ std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const Orie
     b.speed_mps = ego_speed;  // cos <= 1
   }
   return b;
+}
+}  // namespace
+
+FollowerLead follower_lead(const FollowerGeo& f, const OrientedBox& ego, double ego_speed, double s_f,
+                           CornerSegments& seg) {
+  if (reach_outside(f, ego)) return {};
+  const Corners corners = ego.corners();
+  return corners_outside(f, corners) ? FollowerLead{} : lead_near_corridor(f, ego, corners, ego_speed, s_f, seg);
+}
+
+std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const OrientedBox& ego, double ego_speed,
+                                                double s_f, CornerSegments& seg) {
+  return lead_bound(f, ego, ego.corners(), ego_speed, s_f, seg);
 }
 
 namespace {
@@ -276,16 +292,25 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
   std::size_t retry = k0 + 1;
   for (std::size_t k = k0; k + 1 < n; ++k) {
     const double v0 = desired(k);
-    if (k >= retry && s[k] == f.s_log[k] && v[k] == f.v_log[k]) {
-      if (keeps_log(f, idm, v0, dt, k, s[k], v[k],
-                    follower_lead_bound(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg))) {
+    const OrientedBox& eb = ego.states[k].box;
+    const double ego_v = ego.states[k].speed_mps;
+    // The exact test's cheapest rejections first: an ego box outside the corridor's bounding box is not ahead (the
+    // exact free-road step follows, cheaper than the bounds). The corners are computed once for all tests.
+    Corners corners{};
+    bool outside = false;
+    if (k != k0) {
+      outside = reach_outside(f, eb);
+      if (!outside) corners = eb.corners(), outside = corners_outside(f, corners);
+    }
+    if (!outside && k >= retry && s[k] == f.s_log[k] && v[k] == f.v_log[k]) {
+      if (keeps_log(f, idm, v0, dt, k, s[k], v[k], lead_bound(f, eb, k == k0 ? eb.corners() : corners, ego_v, s[k], seg))) {
         s[k + 1] = f.s_log[k + 1];  // what the exact step gives (see keeps_log)
         v[k + 1] = f.v_log[k + 1];
         continue;
       }
       retry = k + 4;
     }
-    const FollowerLead l = k == k0 ? lead_k0 : follower_lead(f, ego.states[k].box, ego.states[k].speed_mps, s[k], seg);
+    const FollowerLead l = k == k0 ? lead_k0 : outside ? FollowerLead{} : lead_near_corridor(f, eb, corners, ego_v, s[k], seg);
     const double a = l.ahead ? idm_accel(v[k], v0, l.gap_m, l.speed_mps, idm) : idm_accel(v[k], v0, detail::kInf, 0.0, idm);
     double vn = std::max(0.0, v[k] + a * dt);
     double sn = s[k] + 0.5 * (v[k] + vn) * dt;

@@ -231,6 +231,54 @@ TEST(ObstaclesProperty, IntervalHullBoundIsALowerBound) {
   EXPECT_GT(ceiling_tight, 300);
 }
 
+// Property: for a pair of boxes that only translate, translation_axis_gap (the min_between_states pre-test that
+// skips translation_min) never exceeds the distance at any f (sampled every 1/4000) nor translation_min, and it is
+// tight where the boxes pass side by side (parallel, apart across their common axis: the gap across it is the
+// distance once their centres pass each other).
+TEST(ObstaclesProperty, TranslationAxisGapIsBelowTheTranslationMinimum) {
+  test::Rng rng(0x5eed0914);
+  int side_by_side = 0, positive = 0;
+  for (int c = 0; c < 2000; ++c) {
+    const bool parallel = c % 3 == 0;
+    const double ye = rng.uniform(-3.1, 3.1), ya = parallel ? ye : rng.uniform(-3.1, 3.1);
+    const OrientedBox e0{{rng.uniform(-8, 8), rng.uniform(-8, 8)}, ye, rng.uniform(0.5, 3), rng.uniform(0.3, 1.2)};
+    OrientedBox a0{{rng.uniform(-8, 8), rng.uniform(-8, 8)}, ya, rng.uniform(0.2, 3), rng.uniform(0.2, 1.2)};
+    OrientedBox e1 = e0, a1 = a0;
+    e1.center += Eigen::Vector2d(rng.uniform(-4, 4), rng.uniform(-4, 4));
+    a1.center += Eigen::Vector2d(rng.uniform(-4, 4), rng.uniform(-4, 4));
+    if (parallel) {  // both along the common heading, the agent a lane to the side: a pass side by side
+      const Eigen::Vector2d ax = e0.axis_x(), ay = e0.axis_y();
+      const double lateral = rng.uniform(-6, 6);
+      a0.center = e0.center + rng.uniform(-10, 10) * ax + lateral * ay;
+      e1.center = e0.center + rng.uniform(0, 4) * ax;
+      a1.center = a0.center + rng.uniform(0, 4) * ax;
+      if (c % 2 == 0) std::swap(a0.center, a1.center);  // an oncoming agent
+    }
+    const detail::IntervalPair p(e0, e1, a0, a1);
+    ASSERT_TRUE(p.is_translation());
+    const double gap = detail::IntervalPair::translation_axis_gap(detail::BoxFrame(e0), e1.center, detail::BoxFrame(a0),
+                                                                   a1.center);
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int j = 0; j <= 4000; ++j) sampled = std::min(sampled, p.at(j / 4000.0));
+    SCOPED_TRACE("case " + std::to_string(c) + ": " + repr(e0) + " " + repr(e1) + " " + repr(a0) + " " + repr(a1));
+    const double m = p.translation_min();
+    EXPECT_LE(gap, m + 1e-9);
+    EXPECT_LE(gap, sampled + 1e-9);
+    positive += gap > 0.0 ? 1 : 0;
+    if (parallel) {
+      // Apart across the lane, and the centres pass each other along it: then the gap across is the minimum.
+      const double across = std::abs((a0.center - e0.center).dot(e0.axis_y())) - e0.half_width_m - a0.half_width_m;
+      const double along0 = (a0.center - e0.center).dot(e0.axis_x()), along1 = (a1.center - e1.center).dot(e0.axis_x());
+      if (across > 0.0 && along0 * along1 < 0.0) {
+        EXPECT_NEAR(gap, m, 1e-9);
+        ++side_by_side;
+      }
+    }
+  }
+  EXPECT_GT(positive, 500);
+  EXPECT_GT(side_by_side, 50);
+}
+
 // The case the dual bound is for: an agent corner facing the edge of a turning ego. The ego (4 m x 2 m) turns
 // from -0.2 to 0.2 rad about its centre; the agent's lowest corner is 0.3 m above the middle of its left edge.
 // The hull of the two end footprints then reaches 0.08 m beyond that corner (its chord between the edge ends
