@@ -32,6 +32,29 @@ constexpr double kDesiredSpeedFactor = 1.3;
 /// way).
 constexpr double kOnLog_m = 1e-6;
 
+/// IDM's desired speed at each of the first n states: kDesiredSpeedFactor times the fastest the log is still going
+/// to drive from there (at least 1 m/s), so that IDM's free-road term never holds the follower back by itself (at
+/// v = v0 IDM brakes behind any leader); the log caps it instead.
+std::vector<double> desired_speeds(const FollowerGeo& f, std::size_t n) {
+  std::vector<double> v0(n);
+  double v_max_rest = 0.0;
+  for (std::size_t k = n; k-- > 0;) {
+    v_max_rest = std::max(f.v_log[k], v_max_rest);
+    v0[k] = std::max(1.0, kDesiredSpeedFactor * v_max_rest);
+  }
+  return v0;
+}
+
+/// IDM's free-road term 1 - (v / v0)^exponent.
+double idm_free_term(double v, double v0, double exponent) { return 1.0 - std::pow(v / v0, exponent); }
+
+/// P(s) on path segment j (s in it), as point_at computes it up to rounding.
+Eigen::Vector2d path_point_on_segment(const FollowerGeo& f, std::size_t j, double s) {
+  const Polyline2& line = f.path.polyline();
+  const double sj = f.path.vertex_s(j);
+  return line[j] + ((s - sj) / (f.path.vertex_s(j + 1) - sj)) * (line[j + 1] - line[j]);
+}
+
 /// Extends the corridor's bounding box by the box's half diagonal.
 void add_point(FollowerGeo& f, const Eigen::Vector2d& p, double r) {
   f.box_min = f.box_min.cwiseMin(p - Eigen::Vector2d(r, r));
@@ -39,7 +62,8 @@ void add_point(FollowerGeo& f, const Eigen::Vector2d& p, double r) {
 }
 
 /// Builds the follower's path from its dense centres; nullopt when the path is degenerate.
-std::optional<FollowerGeo> make_follower(const BoxTrack& track, std::size_t agent, std::size_t dyn_track) {
+std::optional<FollowerGeo> make_follower(const BoxTrack& track, std::size_t agent, std::size_t dyn_track,
+                                         double idm_exponent) {
   const auto& boxes = track.boxes;
   if (boxes.empty()) return std::nullopt;
   Polyline2 line;
@@ -64,7 +88,8 @@ std::optional<FollowerGeo> make_follower(const BoxTrack& track, std::size_t agen
     dir = Eigen::Vector2d(c, sn);
   }
   line.push_back(line.back() + kPathExtension_m * dir);
-  FollowerGeo f{agent, dyn_track, cf::geometry::FrenetFrame(line), std::move(s_log), {}, 0.0, 0.0, {}, {}, {}, {}, {}, {}};
+  FollowerGeo f{agent, dyn_track, cf::geometry::FrenetFrame(line), std::move(s_log), {}, 0.0, 0.0, {}, {}, {}, {}, {}, {},
+                {}, {}, 0.0, {}, {}};
   f.v_log.reserve(boxes.size());
   for (const auto& v : track.velocity_mps) f.v_log.push_back(v.norm());
   f.half_length_m = boxes.front().half_length_m;
@@ -91,6 +116,18 @@ std::optional<FollowerGeo> make_follower(const BoxTrack& track, std::size_t agen
   for (std::size_t i = ns; i-- > 0;) {
     f.suffix_heading_lo[i] = i + 1 < ns ? std::min(u[i], f.suffix_heading_lo[i + 1]) : u[i];
     f.suffix_heading_hi[i] = i + 1 < ns ? std::max(u[i], f.suffix_heading_hi[i + 1]) : u[i];
+  }
+  // Per logged state (a rollout as long as the log): what the IDM steps on the log need.
+  const std::size_t n = f.s_log.size();
+  f.v0_log = desired_speeds(f, n);
+  f.free_exponent = idm_exponent;
+  f.free_log.resize(n);
+  f.seg_log.resize(n);
+  f.p_log.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    f.free_log[k] = idm_free_term(f.v_log[k], f.v0_log[k], idm_exponent);
+    f.seg_log[k] = f.path.segment_at(f.s_log[k]);
+    f.p_log[k] = path_point_on_segment(f, f.seg_log[k], f.s_log[k]);
   }
   return f;
 }
@@ -148,22 +185,19 @@ FollowerLead lead_near_corridor(const FollowerGeo& f, const OrientedBox& ego, co
   return l;
 }
 
-/// follower_lead_bound on the ego box's corners (any within rounding of ego.corners(): the slack covers it).
+/// follower_lead_bound on the ego box's corners (any within rounding of ego.corners(): the slack covers it), with
+/// j = f.path.segment_at(s_f) and pf = path_point_on_segment(f, j, s_f) (P(s_f) up to rounding).
 std::optional<FollowerLead> lead_bound(const FollowerGeo& f, const OrientedBox& ego, const Corners& corners,
-                                       double ego_speed, double s_f, CornerSegments& seg) {
+                                       double ego_speed, std::size_t j, const Eigen::Vector2d& pf, CornerSegments& seg) {
   // Far above the rounding of every quantity compared (coordinates of 1e4 m: 1e-12 m), far below a gap that matters.
   constexpr double kSlack = 1e-6;
   const Polyline2& line = f.path.polyline();
   // The path up to arc length s_f (segment j holds s_f, s_f >= 0) lies in the backward ray of segment 0 and the box
   // of vertices 0..j+1.
-  const std::size_t j = f.path.segment_at(s_f);
   const Eigen::Vector2d& lo = f.prefix_lo[j + 1];
   const Eigen::Vector2d& hi = f.prefix_hi[j + 1];
   const Eigen::Vector2d o = line[0], d0 = line[1] - line[0];
   const double d0n2 = d0.squaredNorm();
-  // P(s_f) as point_at computes it (on segment j), up to rounding.
-  const double sj = f.path.vertex_s(j);
-  const Eigen::Vector2d pf = line[j] + ((s_f - sj) / (f.path.vertex_s(j + 1) - sj)) * (line[j + 1] - line[j]);
   double chord = detail::kInf;
   // rho >= the distance d_q from q to its projection P(s_q): for the rear corners (1, 2) the distance to a
   // segment, for the front ones that plus the box length (each is 2 hl from a rear corner; |d| is 1-Lipschitz).
@@ -214,7 +248,8 @@ FollowerLead follower_lead(const FollowerGeo& f, const OrientedBox& ego, double 
 
 std::optional<FollowerLead> follower_lead_bound(const FollowerGeo& f, const OrientedBox& ego, double ego_speed,
                                                 double s_f, CornerSegments& seg) {
-  return lead_bound(f, ego, ego.corners(), ego_speed, s_f, seg);
+  const std::size_t j = f.path.segment_at(s_f);
+  return lead_bound(f, ego, ego.corners(), ego_speed, j, path_point_on_segment(f, j, s_f), seg);
 }
 
 namespace {
@@ -236,10 +271,10 @@ double logged_yaw_at(const FollowerGeo& f, const BoxTrack& log, double s) {
 /// free-road acceleration is above every one behind a leader; the step's speed and arc length are non-decreasing
 /// in the acceleration. So the exact step lands on the log as well, with speed min(vn, v_log) = v_log: the same
 /// s[k + 1] and v[k + 1], no deviation and no braking to record, whether or not the ego is in fact ahead.
-bool keeps_log(const FollowerGeo& f, const ReactiveConfig& idm, double v0, double dt, std::size_t k, double s, double v,
-               const std::optional<FollowerLead>& b) {
+bool keeps_log(const FollowerGeo& f, const ReactiveConfig& idm, double free, double dt, std::size_t k, double s,
+               double v, const std::optional<FollowerLead>& b) {
   if (!b) return false;
-  const double a = idm_accel(v, v0, b->gap_m, b->speed_mps, idm);
+  const double a = idm_accel_with_free(free, v, b->gap_m, b->speed_mps, idm);
   const double vn = std::max(0.0, v + a * dt);
   const double sn = s + 0.5 * (v + vn) * dt;
   return sn >= f.s_log[k + 1] - kOnLog_m && vn >= f.v_log[k + 1];
@@ -260,24 +295,25 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
     if (lead_k0.ahead) k0 = k;
   }
   if (k0 + 1 >= n) return std::nullopt;
-  // Desired speed: kDesiredSpeedFactor times the fastest the log is still going to drive (at least 1 m/s), so
-  // that IDM's free-road term never holds the follower back by itself (at v = v0 IDM brakes behind any leader);
-  // the log caps it instead.
-  std::vector<double> v_max_rest(n);
-  for (std::size_t k = n; k-- > 0;) v_max_rest[k] = std::max(f.v_log[k], k + 1 < n ? v_max_rest[k + 1] : 0.0);
+  // Desired speeds (desired_speeds) and, on the log, IDM's free-road terms: the follower's tables where the
+  // rollout is as long as the log (the same doubles), else computed here.
+  const bool whole_log = n == f.s_log.size();
+  const std::vector<double> v0_short = whole_log ? std::vector<double>{} : desired_speeds(f, n);
+  const std::vector<double>& v0s = whole_log ? f.v0_log : v0_short;
+  const bool free_cached = whole_log && f.free_exponent == rc.idm_exponent;
   std::vector<double> s(n), v(n);
   s[k0] = f.s_log[k0];
   v[k0] = f.v_log[k0];
   // A follower already behind the ego at t0 drove at the headway its driver chose in the log: keep that time gap
   // where it is shorter than IDM's (so the expert's own motion asks nothing of it). A gap the candidate creates
   // later (a cut-in) is judged with IDM's headway.
-  auto desired = [&](std::size_t k) { return std::max(1.0, kDesiredSpeedFactor * v_max_rest[k]); };
+  auto desired = [&](std::size_t k) { return v0s[k]; };
   ReactiveConfig idm = rc;
   if (k0 == 0 && v[0] > 0.1) {
     // Headway that puts the logged state in IDM balance at t0 (s* = gap sqrt(free term), acceleration 0), when
     // that is shorter than T.
     const FollowerLead& l0 = lead_k0;  // k0 = 0, s[0] = s_log[0]
-    const double free0 = 1.0 - std::pow(v[0] / desired(0), rc.idm_exponent);
+    const double free0 = idm_free_term(v[0], desired(0), rc.idm_exponent);
     const double closing = v[0] * (v[0] - l0.speed_mps) / (2.0 * std::sqrt(rc.idm_accel_mps2 * rc.idm_decel_mps2));
     const double t_bal = (std::max(l0.gap_m, rc.idm_min_gap_m) * std::sqrt(std::max(0.0, free0)) - rc.idm_min_gap_m - closing) / v[0];
     idm.idm_headway_s = std::clamp(t_bal, 0.0, rc.idm_headway_s);
@@ -303,7 +339,9 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
       if (!outside) corners = eb.corners(), outside = corners_outside(f, corners);
     }
     if (!outside && k >= retry && s[k] == f.s_log[k] && v[k] == f.v_log[k]) {
-      if (keeps_log(f, idm, v0, dt, k, s[k], v[k], lead_bound(f, eb, k == k0 ? eb.corners() : corners, ego_v, s[k], seg))) {
+      const double free = free_cached ? f.free_log[k] : idm_free_term(v[k], v0, rc.idm_exponent);  // v[k] = v_log[k]
+      // s[k] = s_log[k]: the segment holding it and the point at it are the follower's tables (k > k0: corners set).
+      if (keeps_log(f, idm, free, dt, k, s[k], v[k], lead_bound(f, eb, corners, ego_v, f.seg_log[k], f.p_log[k], seg))) {
         s[k + 1] = f.s_log[k + 1];  // what the exact step gives (see keeps_log)
         v[k + 1] = f.v_log[k + 1];
         continue;
@@ -345,7 +383,10 @@ std::optional<ReactiveTrack> simulate_one(const FollowerGeo& f, const BoxTrack& 
 }  // namespace
 
 double idm_accel(double v, double v0, double gap_m, double lead_speed, const ReactiveConfig& c) {
-  const double free = 1.0 - std::pow(v / v0, c.idm_exponent);
+  return idm_accel_with_free(idm_free_term(v, v0, c.idm_exponent), v, gap_m, lead_speed, c);
+}
+
+double idm_accel_with_free(double free, double v, double gap_m, double lead_speed, const ReactiveConfig& c) {
   if (!std::isfinite(gap_m)) return c.idm_accel_mps2 * free;
   const double s_star =
       c.idm_min_gap_m + std::max(0.0, v * c.idm_headway_s + v * (v - lead_speed) / (2.0 * std::sqrt(c.idm_accel_mps2 * c.idm_decel_mps2)));
@@ -367,7 +408,7 @@ std::vector<FollowerGeo> find_followers(const SceneContext& geo, const OrientedB
     if (!((a.box_t0.center - ego_box_t0.center).dot(ex) < 0.0)) continue;  // not behind the ego
     const double dir = a.box_t0.yaw_rad + (a.speed_t0_mps < 0 ? std::numbers::pi : 0.0);
     if (!(std::abs(wrap_angle(dir - ego_dir)) <= t.reactive.follower_max_heading_diff_rad)) continue;
-    if (auto f = make_follower(geo.agent_track(ai), ai, tr)) out.push_back(std::move(*f));
+    if (auto f = make_follower(geo.agent_track(ai), ai, tr, t.reactive.idm_exponent)) out.push_back(std::move(*f));
   }
   return out;
 }

@@ -44,6 +44,12 @@ struct FollowerGeo {
   std::vector<Eigen::Vector2d> prefix_lo, prefix_hi;
   /// Per path segment j: the range of the segment headings from j to the end, unwrapped along the path (rad).
   std::vector<double> suffix_heading_lo, suffix_heading_hi;
+  /// Per logged state k, for the IDM steps on the log of a rollout as long as the log: IDM's desired speed, its
+  /// free-road term 1 - (v_log / v0)^free_exponent, the path segment holding s_log[k] and the path point there.
+  std::vector<double> v0_log, free_log;
+  double free_exponent = 0.0;
+  std::vector<std::size_t> seg_log;
+  std::vector<Eigen::Vector2d> p_log;
 };
 
 /// Where an ego box stands relative to a follower at arc length s_f of its path: whether it is in the corridor
@@ -106,5 +112,7 @@ AgentOverlay simulate_followers(const SceneContext& geo, const cf::geometry::Rol
 /// IDM acceleration (Treiber's form, desired gap s* = s0 + max(0, v T + v dv / (2 sqrt(a b))), the gap floored
 /// at s0 as nuPlan does). `v0` > 0 is the desired speed.
 double idm_accel(double v, double v0, double gap_m, double lead_speed, const ReactiveConfig& c);
+/// The same with the free-road term 1 - (v / v0)^idm_exponent given (idm_accel computes it, then calls this).
+double idm_accel_with_free(double free, double v, double gap_m, double lead_speed, const ReactiveConfig& c);
 
 }  // namespace cf::rules
