@@ -78,9 +78,14 @@ void IntervalPair::relative_at(double f, RelativeState& rel) const {
 
 double IntervalPair::disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0,
                                 const OrientedBox& a1) {
+  return disk_bound(e0, e1, a0, a1, std::max(half_diagonal(e0), half_diagonal(e1)),
+                    std::max(half_diagonal(a0), half_diagonal(a1)));
+}
+
+double IntervalPair::disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0,
+                                const OrientedBox& a1, double re, double ra) {
   const Eigen::Vector2d u0 = e0.center - a0.center, u1 = e1.center - a1.center;
-  return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) - std::max(half_diagonal(e0), half_diagonal(e1)) -
-         std::max(half_diagonal(a0), half_diagonal(a1));
+  return point_segment_distance(Eigen::Vector2d::Zero(), u0, u1) - re - ra;
 }
 
 namespace {

@@ -36,6 +36,9 @@ class IntervalPair {
   double disk_bound() const { return disk_bound(e0, e1, a0, a1); }
   /// The same before constructing the pair (the constructor's work is wasted on most pairs).
   static double disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0, const OrientedBox& a1);
+  /// The same with the larger half diagonals of both ego ends (`re`) and both agent ends (`ra`) given: the same double.
+  static double disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0, const OrientedBox& a1,
+                           double re, double ra);
   /// Lower bound of d over [f0, f0 + h] from the relative states at both ends: the distance from the agent
   /// rectangle (largest extents of both ends) to the hull of both relative ego footprints, minus the
   /// largest distance of a relative ego point from the chord between its end positions, h^2/8 times a bound

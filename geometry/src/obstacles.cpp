@@ -105,11 +105,12 @@ struct ObstacleField::EgoView {
   const std::vector<detail::BoxFrame>& ef;
   const std::vector<char>* counted = nullptr;  // states the minimum is taken over (all when null)
   double re = 0.0;  // bounding-disk radius of the ego footprint (constant along a rollout_footprint result)
+  std::vector<double> radius;  // per state: its half diagonal
   detail::Aabb aabb;
   EgoView(const std::vector<RolloutState>& states, std::size_t n, const std::vector<detail::BoxFrame>& frames,
           const std::vector<char>* counted_states = nullptr)
-      : es(states), ne(n), ef(frames), counted(counted_states) {
-    for (std::size_t k = 0; k < ne; ++k) re = std::max(re, detail::half_diagonal(es[k].box));
+      : es(states), ne(n), ef(frames), counted(counted_states), radius(n) {
+    for (std::size_t k = 0; k < ne; ++k) radius[k] = detail::half_diagonal(es[k].box), re = std::max(re, radius[k]);
     for (std::size_t k = 0; k < ne; ++k) aabb.add_disk(es[k].box.center, re);
   }
 };
@@ -191,7 +192,9 @@ void ObstacleField::min_between_states(const EgoView& ego, const std::vector<cha
     if (n < 2 || !(ego.aabb.distance(f.total_aabb[i]) < best)) continue;  // the disks cover every interval
     for (std::size_t k = 0; k + 1 < n; ++k) {
       if (ego.counted && (*ego.counted)[k] == 0 && (*ego.counted)[k + 1] == 0) continue;
-      if (detail::IntervalPair::disk_bound(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]) >=
+      const auto& ra = f.radius[i];  // the half diagonals disk_bound would compute
+      if (detail::IntervalPair::disk_bound(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1],
+                                           std::max(ego.radius[k], ego.radius[k + 1]), std::max(ra[k], ra[k + 1])) >=
           best - tolerance::kContinuousMin_m)
         continue;
       const detail::IntervalPair p(es[k].box, es[k + 1].box, boxes[k], boxes[k + 1]);
