@@ -22,6 +22,7 @@ struct RefPoint {
 /// Indices of the valid samples in [0, horizon].
 std::vector<std::size_t> used_samples(const cf::scene::Trajectory& tr, std::int64_t horizon_us) {
   std::vector<std::size_t> idx;
+  idx.reserve(tr.size());
   for (std::size_t i = 0; i < tr.size(); ++i)
     if (tr.is_valid(i) && tr.t_us[i] >= 0 && tr.t_us[i] <= horizon_us) idx.push_back(i);
   return idx;
@@ -268,6 +269,8 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerC
   }
   const std::int64_t t_end = tr.t_us[idx.back()];
   TrackResult out;
+  out.t_us.reserve(static_cast<std::size_t>(t_end / std::max<std::int64_t>(cfg.step_us, 1)) + 2);
+  out.errors.reserve(idx.size());
   for (std::int64_t t = 0;; t += cfg.step_us) {
     out.t_us.push_back(std::min(t, t_end));
     if (t >= t_end) break;
