@@ -94,16 +94,25 @@ std::size_t FrenetFrame::segment_at(double s_m) const {
   return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(line_.size()) - 2));
 }
 
-double FrenetFrame::segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const {
-  const std::size_t n = seg_d_.size();
-  const Eigen::Vector2d& d = seg_d_[i];
-  t = (q - line_[i]).dot(d) / seg_d2_[i];
+namespace {
+/// FrenetFrame::segment_distance2 on its tables, inlined into the scans (the hot loops of every projection).
+[[gnu::always_inline]] inline double segment_distance2_of(const Polyline2& line, const std::vector<Eigen::Vector2d>& seg_d,
+                                                          const std::vector<double>& seg_d2, std::size_t i,
+                                                          const Eigen::Vector2d& q, double& t) {
+  const std::size_t n = seg_d.size();
+  const Eigen::Vector2d& d = seg_d[i];
+  t = (q - line[i]).dot(d) / seg_d2[i];
   // The end segments extend beyond the polyline's ends.
   const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
   const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;
   t = std::clamp(t, lo, hi);
-  const Eigen::Vector2d r = line_[i] + t * d - q;
+  const Eigen::Vector2d r = line[i] + t * d - q;
   return r.squaredNorm();
+}
+}  // namespace
+
+double FrenetFrame::segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const {
+  return segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
 }
 
 void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi,
@@ -113,7 +122,7 @@ void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q,
   double skip2 = best * best * (1.0 + 1e-10);
   for (std::size_t i = i0; i < i1; ++i) {
     double t = 0.0;
-    const double d2 = segment_distance2(i, q, t);
+    const double d2 = segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
     if (d2 > skip2) continue;
     const double dist = std::sqrt(d2);
     if (dist < best || (dist == best && i < bi)) {
@@ -181,7 +190,7 @@ bool FrenetFrame::farther_than(const Eigen::Vector2d& q, double r_m) const {
   auto within = [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
       double t = 0.0;
-      if (std::sqrt(segment_distance2(i, q, t)) <= r_m) return true;
+      if (std::sqrt(segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t)) <= r_m) return true;
     }
     return false;
   };
@@ -202,17 +211,17 @@ double FrenetFrame::descend_distance(const Eigen::Vector2d& q, std::size_t& segm
   const std::size_t n = seg_d_.size();
   std::size_t i = segment < n ? segment : 0;
   double t = 0.0;
-  double d2 = segment_distance2(i, q, t);
+  double d2 = segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
   // Forward first (a moving box's corners usually move on along the line); after a forward step the segment
   // behind is farther, so the backward walk would stop at once.
   bool moved = false;
   for (std::size_t j = i + 1; j < n; ++j) {
-    const double e2 = segment_distance2(j, q, t);
+    const double e2 = segment_distance2_of(line_, seg_d_, seg_d2_, j, q, t);
     if (!(e2 < d2)) break;
     i = j, d2 = e2, moved = true;
   }
   for (std::size_t j = i; !moved && j-- > 0;) {
-    const double e2 = segment_distance2(j, q, t);
+    const double e2 = segment_distance2_of(line_, seg_d_, seg_d2_, j, q, t);
     if (!(e2 < d2)) break;
     i = j, d2 = e2;
   }
