@@ -115,14 +115,17 @@ double FrenetFrame::segment_distance2(std::size_t i, const Eigen::Vector2d& q, d
   return segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
 }
 
-void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi,
-                       double& bt) const {
+namespace {
+/// FrenetFrame::scan on its tables, inlined into project().
+[[gnu::always_inline]] inline void scan_of(const Polyline2& line, const std::vector<Eigen::Vector2d>& seg_d,
+                                           const std::vector<double>& seg_d2, std::size_t i0, std::size_t i1,
+                                           const Eigen::Vector2d& q, double& best, std::size_t& bi, double& bt) {
   // A squared distance above best^2 (1 + 1e-10) has a (correctly rounded) root above best: skipping its
   // square root cannot change the result.
   double skip2 = best * best * (1.0 + 1e-10);
   for (std::size_t i = i0; i < i1; ++i) {
     double t = 0.0;
-    const double d2 = segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
+    const double d2 = segment_distance2_of(line, seg_d, seg_d2, i, q, t);
     if (d2 > skip2) continue;
     const double dist = std::sqrt(d2);
     if (dist < best || (dist == best && i < bi)) {
@@ -132,6 +135,12 @@ void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q,
       bt = t;
     }
   }
+}
+}  // namespace
+
+void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi,
+                       double& bt) const {
+  scan_of(line_, seg_d_, seg_d2_, i0, i1, q, best, bi, bt);
 }
 
 FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
@@ -144,13 +153,13 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q, std::size_t& segment)
   double best = std::numeric_limits<double>::infinity(), bt = 0.0;
   std::size_t bi = 0;
   if (runs_.empty()) {
-    scan(0, n, q, best, bi, bt);
+    scan_of(line_, seg_d_, seg_d2_, 0, n, q, best, bi, bt);
   } else {
     // The end rays and one run first for a good bound (the run holding the hinted segment, else the run with
     // the nearest box), then every other run whose box is not beyond the bound. Scanned segments keep the
     // (distance, index) minimum, so the order does not matter.
-    scan(0, 1, q, best, bi, bt);
-    scan(n - 1, n, q, best, bi, bt);
+    scan_of(line_, seg_d_, seg_d2_, 0, 1, q, best, bi, bt);
+    scan_of(line_, seg_d_, seg_d2_, n - 1, n, q, best, bi, bt);
     std::size_t first = 0;
     if (segment >= 1 && segment + 1 < n) {
       first = std::min((segment - 1) / kRun, runs_.size() - 1);
@@ -165,12 +174,12 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q, std::size_t& segment)
       const double lim = best + kRunSlack_m;
       return box_distance2(r.lo, r.hi, q) > lim * lim;
     };
-    if (!beyond(runs_[first])) scan(runs_[first].begin, runs_[first].end, q, best, bi, bt);
+    if (!beyond(runs_[first])) scan_of(line_, seg_d_, seg_d2_, runs_[first].begin, runs_[first].end, q, best, bi, bt);
     // The bound only shrinks, so a group beyond it holds only runs that would each be skipped.
     for (const Run& g : groups_) {
       if (beyond(g)) continue;
       for (std::size_t r = g.begin; r < g.end; ++r)
-        if (r != first && !beyond(runs_[r])) scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
+        if (r != first && !beyond(runs_[r])) scan_of(line_, seg_d_, seg_d2_, runs_[r].begin, runs_[r].end, q, best, bi, bt);
     }
   }
   segment = bi;
