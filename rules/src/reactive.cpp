@@ -226,12 +226,13 @@ std::optional<FollowerLead> lead_bound(const FollowerGeo& f, const OrientedBox& 
   FollowerLead b;
   b.ahead = true;
   b.gap_m = chord - kSlack - f.half_length_m;
-  // speed = ego_speed cos(yaw - h), h a heading of segment j or later: |wrap(yaw - h)| <= delta below.
+  // speed = ego_speed cos(yaw - h), h a heading of segment j or later: |wrap(yaw - h)| <= delta below, and
+  // cos(x) >= max(-1, 1 - x^2 / 2) for every x (no cosine needed; 1e-9 covers the rounding).
   if (ego_speed >= 0.0) {
     const double mid = 0.5 * (f.suffix_heading_lo[j] + f.suffix_heading_hi[j]);
     const double half = 0.5 * (f.suffix_heading_hi[j] - f.suffix_heading_lo[j]);
     const double delta = std::abs(wrap_angle(ego.yaw_rad - mid)) + half + 1e-9;
-    b.speed_mps = delta < std::numbers::pi ? ego_speed * (std::cos(delta) - 1e-9) : -ego_speed;
+    b.speed_mps = ego_speed * std::max(-1.0, 1.0 - 0.5 * delta * delta - 1e-9);
   } else {
     b.speed_mps = ego_speed;  // cos <= 1
   }
