@@ -311,12 +311,13 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     // nodes the hull bound would drop, without the hull.
     // The hull bound's ceiling below the limit by more than rounding: the hull bound is below it too (the same
     // decision without the hull).
-    if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
-        (!(p.hull_bound_ceiling(w, nd.r0, nd.r1) < limit - kExactPrune_m) && p.hull_bound(w, nd.r0, nd.r1) >= limit))
-      continue;
     // The dual bounds likewise (same tests with the roles swapped): a node whose dual bound is within the
-    // accuracy of the target holds no value more than accuracy_m below it.
-    if (p.dual_axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
+    // accuracy of the target holds no value more than accuracy_m below it. Each test is a function of the node
+    // alone and a node is dropped when any holds, so their order changes only the work: the cheap axis forms
+    // first, then the hulls.
+    if (p.axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
+        p.dual_axis_bound(w, nd.r0, nd.r1) >= limit + kExactPrune_m ||
+        (!(p.hull_bound_ceiling(w, nd.r0, nd.r1) < limit - kExactPrune_m) && p.hull_bound(w, nd.r0, nd.r1) >= limit) ||
         (!(p.dual_hull_bound_ceiling(w, nd.r0, nd.r1) < limit - kExactPrune_m) &&
          p.dual_hull_bound(w, nd.r0, nd.r1) >= limit))
       continue;
