@@ -94,26 +94,38 @@ std::size_t FrenetFrame::segment_at(double s_m) const {
   return static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(i, 0, static_cast<std::ptrdiff_t>(line_.size()) - 2));
 }
 
-double FrenetFrame::segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const {
-  const std::size_t n = seg_d_.size();
-  const Eigen::Vector2d& d = seg_d_[i];
-  t = (q - line_[i]).dot(d) / seg_d2_[i];
+namespace {
+/// FrenetFrame::segment_distance2 on its tables, inlined into the scans (the hot loops of every projection).
+[[gnu::always_inline]] inline double segment_distance2_of(const Polyline2& line, const std::vector<Eigen::Vector2d>& seg_d,
+                                                          const std::vector<double>& seg_d2, std::size_t i,
+                                                          const Eigen::Vector2d& q, double& t) {
+  const std::size_t n = seg_d.size();
+  const Eigen::Vector2d& d = seg_d[i];
+  t = (q - line[i]).dot(d) / seg_d2[i];
   // The end segments extend beyond the polyline's ends.
   const double lo = (i == 0) ? -std::numeric_limits<double>::infinity() : 0.0;
   const double hi = (i + 1 == n) ? std::numeric_limits<double>::infinity() : 1.0;
   t = std::clamp(t, lo, hi);
-  const Eigen::Vector2d r = line_[i] + t * d - q;
+  const Eigen::Vector2d r = line[i] + t * d - q;
   return r.squaredNorm();
 }
+}  // namespace
 
-void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi,
-                       double& bt) const {
+double FrenetFrame::segment_distance2(std::size_t i, const Eigen::Vector2d& q, double& t) const {
+  return segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
+}
+
+namespace {
+/// FrenetFrame::scan on its tables, inlined into project().
+[[gnu::always_inline]] inline void scan_of(const Polyline2& line, const std::vector<Eigen::Vector2d>& seg_d,
+                                           const std::vector<double>& seg_d2, std::size_t i0, std::size_t i1,
+                                           const Eigen::Vector2d& q, double& best, std::size_t& bi, double& bt) {
   // A squared distance above best^2 (1 + 1e-10) has a (correctly rounded) root above best: skipping its
   // square root cannot change the result.
   double skip2 = best * best * (1.0 + 1e-10);
   for (std::size_t i = i0; i < i1; ++i) {
     double t = 0.0;
-    const double d2 = segment_distance2(i, q, t);
+    const double d2 = segment_distance2_of(line, seg_d, seg_d2, i, q, t);
     if (d2 > skip2) continue;
     const double dist = std::sqrt(d2);
     if (dist < best || (dist == best && i < bi)) {
@@ -123,6 +135,12 @@ void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q,
       bt = t;
     }
   }
+}
+}  // namespace
+
+void FrenetFrame::scan(std::size_t i0, std::size_t i1, const Eigen::Vector2d& q, double& best, std::size_t& bi,
+                       double& bt) const {
+  scan_of(line_, seg_d_, seg_d2_, i0, i1, q, best, bi, bt);
 }
 
 FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q) const {
@@ -135,13 +153,13 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q, std::size_t& segment)
   double best = std::numeric_limits<double>::infinity(), bt = 0.0;
   std::size_t bi = 0;
   if (runs_.empty()) {
-    scan(0, n, q, best, bi, bt);
+    scan_of(line_, seg_d_, seg_d2_, 0, n, q, best, bi, bt);
   } else {
     // The end rays and one run first for a good bound (the run holding the hinted segment, else the run with
     // the nearest box), then every other run whose box is not beyond the bound. Scanned segments keep the
     // (distance, index) minimum, so the order does not matter.
-    scan(0, 1, q, best, bi, bt);
-    scan(n - 1, n, q, best, bi, bt);
+    scan_of(line_, seg_d_, seg_d2_, 0, 1, q, best, bi, bt);
+    scan_of(line_, seg_d_, seg_d2_, n - 1, n, q, best, bi, bt);
     std::size_t first = 0;
     if (segment >= 1 && segment + 1 < n) {
       first = std::min((segment - 1) / kRun, runs_.size() - 1);
@@ -156,12 +174,12 @@ FrenetPoint FrenetFrame::project(const Eigen::Vector2d& q, std::size_t& segment)
       const double lim = best + kRunSlack_m;
       return box_distance2(r.lo, r.hi, q) > lim * lim;
     };
-    if (!beyond(runs_[first])) scan(runs_[first].begin, runs_[first].end, q, best, bi, bt);
+    if (!beyond(runs_[first])) scan_of(line_, seg_d_, seg_d2_, runs_[first].begin, runs_[first].end, q, best, bi, bt);
     // The bound only shrinks, so a group beyond it holds only runs that would each be skipped.
     for (const Run& g : groups_) {
       if (beyond(g)) continue;
       for (std::size_t r = g.begin; r < g.end; ++r)
-        if (r != first && !beyond(runs_[r])) scan(runs_[r].begin, runs_[r].end, q, best, bi, bt);
+        if (r != first && !beyond(runs_[r])) scan_of(line_, seg_d_, seg_d2_, runs_[r].begin, runs_[r].end, q, best, bi, bt);
     }
   }
   segment = bi;
@@ -181,7 +199,7 @@ bool FrenetFrame::farther_than(const Eigen::Vector2d& q, double r_m) const {
   auto within = [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
       double t = 0.0;
-      if (std::sqrt(segment_distance2(i, q, t)) <= r_m) return true;
+      if (std::sqrt(segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t)) <= r_m) return true;
     }
     return false;
   };
@@ -202,17 +220,17 @@ double FrenetFrame::descend_distance(const Eigen::Vector2d& q, std::size_t& segm
   const std::size_t n = seg_d_.size();
   std::size_t i = segment < n ? segment : 0;
   double t = 0.0;
-  double d2 = segment_distance2(i, q, t);
+  double d2 = segment_distance2_of(line_, seg_d_, seg_d2_, i, q, t);
   // Forward first (a moving box's corners usually move on along the line); after a forward step the segment
   // behind is farther, so the backward walk would stop at once.
   bool moved = false;
   for (std::size_t j = i + 1; j < n; ++j) {
-    const double e2 = segment_distance2(j, q, t);
+    const double e2 = segment_distance2_of(line_, seg_d_, seg_d2_, j, q, t);
     if (!(e2 < d2)) break;
     i = j, d2 = e2, moved = true;
   }
   for (std::size_t j = i; !moved && j-- > 0;) {
-    const double e2 = segment_distance2(j, q, t);
+    const double e2 = segment_distance2_of(line_, seg_d_, seg_d2_, j, q, t);
     if (!(e2 < d2)) break;
     i = j, d2 = e2;
   }

@@ -28,12 +28,17 @@ class IntervalPair {
 
   /// d(f), and the relative state at f when `rel` is given.
   double at(double f, RelativeState* rel = nullptr) const;
+  /// The relative state at f alone (at()'s, without the distance).
+  void relative_at(double f, RelativeState& rel) const;
   /// |d(f) - d(g)| <= lipschitz() |f - g| (relative centre motion plus both boxes' corner arcs).
   double lipschitz() const { return lipschitz_; }
   /// Lower bound of d over the whole interval from the centre disks (centres move linearly).
   double disk_bound() const { return disk_bound(e0, e1, a0, a1); }
   /// The same before constructing the pair (the constructor's work is wasted on most pairs).
   static double disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0, const OrientedBox& a1);
+  /// The same with the larger half diagonals of both ego ends (`re`) and both agent ends (`ra`) given: the same double.
+  static double disk_bound(const OrientedBox& e0, const OrientedBox& e1, const OrientedBox& a0, const OrientedBox& a1,
+                           double re, double ra);
   /// Lower bound of d over [f0, f0 + h] from the relative states at both ends: the distance from the agent
   /// rectangle (largest extents of both ends) to the hull of both relative ego footprints, minus the
   /// largest distance of a relative ego point from the chord between its end positions, h^2/8 times a bound
@@ -73,6 +78,11 @@ class IntervalPair {
   double translation_min() const;
   /// Golden-section argmin of d (convex in that case), for the time of translation_min().
   double translation_argmin() const;
+  /// A lower bound of translation_min() without the hull (for is_translation() pairs; fe, fa: the frames of e0 and
+  /// a0): the largest over both boxes' four axes of the smallest gap between their projections over the interval
+  /// (the relative centre moves linearly, so its projection's smallest magnitude is at an end or 0).
+  static double translation_axis_gap(const BoxFrame& fe, const Eigen::Vector2d& e1_center, const BoxFrame& fa,
+                                     const Eigen::Vector2d& a1_center);
 
   const OrientedBox &e0, &e1, &a0, &a1;
 
@@ -89,16 +99,15 @@ class IntervalPair {
 
 /// Branch and bound for the minimum of p.at(f) over [0, 1] (d0 = p.at(0), d1 = p.at(1)), lowering `best` (and
 /// `best_f`) wherever an attained distance is below it: a sub-interval is dropped when a lower bound of d on
-/// it (the Lipschitz bound, then the hull bound) is within `accuracy_m` of `best` (of min(best, stop_below)
-/// for an "any value below stop_below" query, which returns as soon as one is found), or when the dual hull
-/// bound shows it holds no value below that at all (which changes nothing but the work: the same best, best_f
-/// and result as without the dual bound). Returns best < stop_below. Stops at once when best is 0 (no distance
-/// is lower).
+/// it (the Lipschitz bound, then the hull bound, then the dual hull bound) is within `accuracy_m` of `best` (of
+/// min(best, stop_below) for an "any value below stop_below" query, which returns as soon as one is found).
+/// Returns best < stop_below. Stops at once when best is 0 (no distance is lower).
 bool interval_search(const IntervalPair& p, double d0, double d1, double accuracy_m, double stop_below, double& best,
                      double& best_f);
 
 /// Golden-section polish of a minimum found at best_f (within +-w): only ever lowers best, so the value stays
-/// an attained distance; it makes the result independent of which branch-and-bound node found the basin.
+/// an attained distance; it makes the result independent of which branch-and-bound node found the basin. It stops
+/// once the bracket holds the basin's minimum to 1e-7 m (lipschitz() times its width).
 void polish(const IntervalPair& p, double w, double& best, double& best_f);
 
 }  // namespace cf::geometry::detail
