@@ -160,6 +160,32 @@ std::optional<double> constant_velocity_pair(const TtcConfig& tc, const Oriented
   return cf::geometry::time_to_collision(e, ve, b, vb, tc.projection_horizon_s, tc.step_s);
 }
 
+// The ego at one rollout sample where TTC is taken: its box, heading axis, velocity along it, bounding radius and
+// dense-state index. nullopt for a state that is not a sample time or where the ego stands (a standing ego
+// drives into no one).
+struct SampleEgo {
+  std::int64_t t_us;
+  const OrientedBox* box;
+  Eigen::Vector2d ex, ve;
+  double radius;
+  std::size_t k;
+};
+std::optional<SampleEgo> sample_ego(const cf::geometry::RolloutState& s, const SceneContext& geo, const TtcConfig& tc) {
+  if (s.t_us % geo.sample_us() != 0) return std::nullopt;
+  if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) return std::nullopt;
+  const auto [ce, se] = cf::geometry::cos_sin(s.box.yaw_rad);
+  const Eigen::Vector2d ex(ce, se);
+  return SampleEgo{s.t_us, &s.box, ex, s.speed_mps * ex, std::hypot(s.box.half_length_m, s.box.half_width_m),
+                   detail::track_index(s.t_us, geo.substep_us())};
+}
+
+// Calls f(SampleEgo) at every sample where TTC is taken, in time order.
+template <class F>
+void for_each_ttc_sample(const CheckContext& ctx, const F& f) {
+  for (const auto& s : ctx.rollout.states)
+    if (const auto se = sample_ego(s, ctx.geo, ctx.thresholds.ttc)) f(*se);
+}
+
 // nuPlan's form (ttc.logged_agents = 0): at each sample both boxes are projected at constant velocity, the
 // agent from its state (heading, speed) at that sample.
 void constant_velocity_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m) {
@@ -167,15 +193,9 @@ void constant_velocity_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimu
   const SceneContext& geo = ctx.geo;
   const CandidateTracks tracks(ctx);
   std::vector<std::size_t> tmp;
-  for (const auto& s : ctx.rollout.states) {
-    if (s.t_us % geo.sample_us() != 0) continue;
-    if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
-    const OrientedBox& e = s.box;
-    const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
-    const Eigen::Vector2d ex(ce, se);
-    const Eigen::Vector2d ve = s.speed_mps * ex;
-    const double re = std::hypot(e.half_length_m, e.half_width_m);
-    const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
+  for_each_ttc_sample(ctx, [&](const SampleEgo& se) {
+    const auto& [t_us, box, ex, ve, re, k] = se;
+    const OrientedBox& e = *box;
     const AgentSampleRow* row = geo.agent_sample_row(k);
     for (std::size_t i = 0; i < tracks.track.size(); ++i) {
       const auto& track = *tracks.track[i];
@@ -183,9 +203,9 @@ void constant_velocity_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimu
         return !behind_in_own_lane(geo, own, e, ex, track.boxes[std::min(k, track.boxes.size() - 1)], tmp);
       };
       const auto ttc = constant_velocity_pair(tc, e, ve, re, track, tracks.reactive[i] ? nullptr : row, i, k, relevant);
-      if (ttc) m.add(*ttc, i, s.t_us, ctx.thresholds);
+      if (ttc) m.add(*ttc, i, t_us, ctx.thresholds);
     }
-  }
+  });
 }
 
 // NAVSIM's form (ttc.logged_agents = 1, the default): at each sample the ego box is projected at constant
@@ -200,14 +220,9 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
   // out of their states' boxes).
   const bool on_grid = step_us > 0 && step_us % geo.substep_us() == 0;
   std::vector<std::size_t> tmp;
-  for (const auto& s : ctx.rollout.states) {
-    if (s.t_us % geo.sample_us() != 0) continue;
-    if (std::abs(s.speed_mps) <= tc.stationary_speed_mps) continue;  // a standing ego drives into no one
-    const OrientedBox& e = s.box;
-    const auto [ce, se] = cf::geometry::cos_sin(e.yaw_rad);
-    const Eigen::Vector2d ex(ce, se);
-    const Eigen::Vector2d ve = s.speed_mps * ex;
-    const double re = std::hypot(e.half_length_m, e.half_width_m);
+  for_each_ttc_sample(ctx, [&](const SampleEgo& se) {
+    const auto& [t_us, box, ex, ve, re, k] = se;
+    const OrientedBox& e = *box;
     // Only steps before the minimum so far can lower it (and every failing one is below it while none failed).
     const double reach_s = std::min(tc.projection_horizon_s, m.best);
     OrientedBox e_end = e;
@@ -218,13 +233,12 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
     // 1e-5 m: far above the rounding of the boxes' corners, so a skipped agent cannot touch the ego.
     ego_span.min -= Eigen::Vector2d::Constant(1e-5);
     ego_span.max += Eigen::Vector2d::Constant(1e-5);
-    const std::size_t k = detail::track_index(s.t_us, geo.substep_us());
     // The scene's table holds each logged agent's bounding box over the whole projection from this sample.
     const AgentSampleRow* row = on_grid ? geo.agent_sample_row(k) : nullptr;
     for (std::size_t i = 0; i < tracks.track.size(); ++i) {
       const auto& track = *tracks.track[i];
       const auto relevant = [&] {
-        return !behind_in_own_lane(geo, own, e, ex, cf::geometry::box_on_track(track, s.t_us, geo.substep_us()), tmp);
+        return !behind_in_own_lane(geo, own, e, ex, cf::geometry::box_on_track(track, t_us, geo.substep_us()), tmp);
       };
       std::optional<double> ttc;
       if (tracks.reactive[i]) {
@@ -237,13 +251,13 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
                                row->span_min_y[i] > ego_span.max.y() || row->span_max_y[i] < ego_span.min.y()))
           continue;
         if (!relevant()) continue;
-        ttc = cf::geometry::time_to_collision_along(e, ve, track, s.t_us, geo.substep_us(), tc.projection_horizon_s,
+        ttc = cf::geometry::time_to_collision_along(e, ve, track, t_us, geo.substep_us(), tc.projection_horizon_s,
                                                     tc.step_s, m.best);
       }
       if (!ttc) continue;
-      m.add(*ttc, i, s.t_us, ctx.thresholds);
+      m.add(*ttc, i, t_us, ctx.thresholds);
     }
-  }
+  });
 }
 
 class TtcRule final : public Rule {

@@ -24,6 +24,37 @@ using cf::scene::AgentClass;
 using cf::scene::Scene;
 using cf::scene::Trajectory;
 
+// The ego's candidate: from the origin along +x at speed v, turning at yaw_rate, accelerating at acc (never
+// backwards), 4 s at 0.1 s.
+Trajectory ego_curve(double v, double yaw_rate, double acc) {
+  Trajectory traj;
+  Eigen::Vector2d p(0.0, 0.0);
+  double yaw = 0.0, sp = v;
+  for (std::int64_t k = 0; k <= 40; ++k) {
+    traj.push_back(k * 100'000, Pose2{p, yaw}, sp);
+    p += 0.1 * sp * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+    yaw += 0.1 * yaw_rate;
+    sp = std::max(0.0, sp + 0.1 * acc);
+  }
+  return traj;
+}
+
+// The scene's context, the one rule's result and the ego's rollout for the candidate ego_curve(v, yaw_rate, acc).
+struct Checked {
+  SceneContext geo;
+  RuleResult r;
+  cf::geometry::Rollout ro;
+};
+Checked check_ego_curve(const RuleEngine& engine, const Scene& s, const Thresholds& t, double v, double yaw_rate,
+                        double acc) {
+  const Trajectory traj = ego_curve(v, yaw_rate, acc);
+  SceneContext geo = SceneContext::build(s, t);
+  const auto rep = engine.check(geo, s, traj, {});
+  EXPECT_EQ(rep.results.size(), 1u);
+  RuleResult r = rep.results.empty() ? RuleResult{} : rep.results.front();
+  return {std::move(geo), std::move(r), engine.rollout(s, traj)};
+}
+
 TEST(TtcProperty, ConstantVelocityMeasuredEqualsTheBruteForceMinimum) {
   std::mt19937 rng(0x5eed1408);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
@@ -50,22 +81,9 @@ TEST(TtcProperty, ConstantVelocityMeasuredEqualsTheBruteForceMinimum) {
         a.trajectory.push_back(tt, Pose2{p0 + va * static_cast<double>(tt) * 1e-6 * Eigen::Vector2d(std::cos(h), std::sin(h)), h}, va);
       s.agents.push_back(a);
     }
-    Trajectory traj;  // the ego: a random curve at a random (possibly braking) speed
     const double yaw_rate = uni(-0.3, 0.3), acc = uni(-3.0, 1.0);
-    Eigen::Vector2d p(0.0, 0.0);
-    double yaw = 0.0, sp = v;
-    for (std::int64_t k = 0; k <= 40; ++k) {
-      traj.push_back(k * 100'000, Pose2{p, yaw}, sp);
-      p += 0.1 * sp * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-      yaw += 0.1 * yaw_rate;
-      sp = std::max(0.0, sp + 0.1 * acc);
-    }
-    const SceneContext geo = SceneContext::build(s, t);
-    const auto rep = engine.check(geo, s, traj, {});
-    ASSERT_EQ(rep.results.size(), 1u);
-    const RuleResult& r = rep.results.front();
+    const auto [geo, r, ro] = check_ego_curve(engine, s, t, v, yaw_rate, acc);
     // Brute force: every sample state where the ego moves, every agent not behind it and overlapping it laterally.
-    const auto ro = engine.rollout(s, traj);
     double best = std::numeric_limits<double>::infinity();
     std::string best_id;
     for (const auto& st : ro.states) {
@@ -145,21 +163,8 @@ TEST(TtcProperty, LoggedAgentsMeasuredEqualsTheStepByStepMinimum) {
         }
         s.agents.push_back(a);
       }
-      Trajectory traj;  // the ego: a random curve at a random (possibly braking) speed
       const double yaw_rate = uni(-0.3, 0.3), acc = uni(-3.0, 1.0);
-      Eigen::Vector2d p(0.0, 0.0);
-      double yaw = 0.0, sp = v;
-      for (std::int64_t k = 0; k <= 40; ++k) {
-        traj.push_back(k * 100'000, Pose2{p, yaw}, sp);
-        p += 0.1 * sp * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
-        yaw += 0.1 * yaw_rate;
-        sp = std::max(0.0, sp + 0.1 * acc);
-      }
-      const SceneContext geo = SceneContext::build(s, t);
-      const auto rep = engine.check(geo, s, traj, {});
-      ASSERT_EQ(rep.results.size(), 1u);
-      const RuleResult& r = rep.results.front();
-      const auto ro = engine.rollout(s, traj);
+      const auto [geo, r, ro] = check_ego_curve(engine, s, t, v, yaw_rate, acc);
       const std::int64_t sub = t.rollout.substep_us, step_us = std::llround(step * 1e6);
       const auto jmax = static_cast<std::int64_t>(std::floor(t.ttc.projection_horizon_s / step + 1e-9));
       double best = std::numeric_limits<double>::infinity();
