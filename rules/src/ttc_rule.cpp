@@ -219,7 +219,7 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
   // The window broad phase holds where every projection time is a dense state (interpolated boxes may turn
   // out of their states' boxes).
   const bool on_grid = step_us > 0 && step_us % geo.substep_us() == 0;
-  std::vector<std::size_t> tmp;
+  std::vector<std::size_t> tmp, near;
   for_each_ttc_sample(ctx, [&](const SampleEgo& se) {
     const auto& [t_us, box, ex, ve, re, k] = se;
     const OrientedBox& e = *box;
@@ -235,7 +235,20 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
     ego_span.max += Eigen::Vector2d::Constant(1e-5);
     // The scene's table holds each logged agent's bounding box over the whole projection from this sample.
     const AgentSampleRow* row = on_grid ? geo.agent_sample_row(k) : nullptr;
-    for (std::size_t i = 0; i < tracks.track.size(); ++i) {
+    // The agents that may meet the projection, in index order: the reactive ones and the logged ones whose span
+    // meets the ego's (one pass over the table's arrays).
+    near.clear();
+    const std::size_t n = tracks.track.size();
+    if (row == nullptr) {
+      for (std::size_t i = 0; i < n; ++i) near.push_back(i);
+    } else {
+      const double *x0 = row->span_min_x.data(), *x1 = row->span_max_x.data(), *y0 = row->span_min_y.data(),
+                   *y1 = row->span_max_y.data();
+      const double ex0 = ego_span.min.x(), ex1 = ego_span.max.x(), ey0 = ego_span.min.y(), ey1 = ego_span.max.y();
+      for (std::size_t i = 0; i < n; ++i)
+        if (tracks.reactive[i] || !(x0[i] > ex1 || x1[i] < ex0 || y0[i] > ey1 || y1[i] < ey0)) near.push_back(i);
+    }
+    for (const std::size_t i : near) {
       const auto& track = *tracks.track[i];
       const auto relevant = [&] {
         return !behind_in_own_lane(geo, own, e, ex, cf::geometry::box_on_track(track, t_us, geo.substep_us()), tmp);
@@ -247,9 +260,6 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
         // safety.follower_braking and safety.clearance).
         ttc = constant_velocity_pair(tc, e, ve, re, track, nullptr, i, k, relevant);
       } else {
-        if (row != nullptr && (row->span_min_x[i] > ego_span.max.x() || row->span_max_x[i] < ego_span.min.x() ||
-                               row->span_min_y[i] > ego_span.max.y() || row->span_max_y[i] < ego_span.min.y()))
-          continue;
         if (!relevant()) continue;
         ttc = cf::geometry::time_to_collision_along(e, ve, track, t_us, geo.substep_us(), tc.projection_horizon_s,
                                                     tc.step_s, m.best);
