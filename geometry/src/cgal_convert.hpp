@@ -23,21 +23,9 @@ CGAL::Polygon_2<K> to_cgal(const Polygon2& p) {
   return r;
 }
 
-template <typename K>
-Polygon2 from_cgal(const CGAL::Polygon_2<K>& p) {
-  Polygon2 r;
-  r.vertices.reserve(p.size());
-  for (auto it = p.vertices_begin(); it != p.vertices_end(); ++it)
-    r.vertices.emplace_back(CGAL::to_double(it->x()), CGAL::to_double(it->y()));
-  return r;
-}
-
-template <typename K>
-PolygonWithHoles2 from_cgal(const CGAL::Polygon_with_holes_2<K>& p) {
-  PolygonWithHoles2 r;
-  r.outer = from_cgal(p.outer_boundary());
-  for (auto h = p.holes_begin(); h != p.holes_end(); ++h) r.holes.push_back(from_cgal(*h));
-  return r;
-}
+/// The double nearest to the exact value (ties to even): a function of the exact number only, unlike
+/// CGAL::to_double, whose result depends on how precise the lazy approximation happens to be (which filtered
+/// predicates forced the exact value during a sweep).
+double correctly_rounded(const Epeck::FT& v);
 
 }  // namespace cf::geometry::detail

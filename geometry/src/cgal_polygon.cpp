@@ -5,6 +5,11 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <string>
 #include <tuple>
 
@@ -68,18 +73,91 @@ namespace detail {
 
 namespace {
 
+/// Deterministic total order of output rings: lexicographic on the (canonical) vertex lists.
 bool ring_less(const Polygon2& a, const Polygon2& b) {
-  // Deterministic order: by the lexicographically smallest vertex, then size.
-  auto key = [](const Polygon2& r) {
-    Eigen::Vector2d m = r.vertices.empty() ? Eigen::Vector2d::Zero() : r.vertices.front();
-    for (const auto& v : r.vertices)
-      if (v.x() < m.x() || (v.x() == m.x() && v.y() < m.y())) m = v;
-    return std::make_tuple(m.x(), m.y(), r.vertices.size());
-  };
-  return key(a) < key(b);
+  return std::lexicographical_compare(a.vertices.begin(), a.vertices.end(), b.vertices.begin(), b.vertices.end(),
+                                      [](const Eigen::Vector2d& p, const Eigen::Vector2d& q) {
+                                        return std::make_pair(p.x(), p.y()) < std::make_pair(q.x(), q.y());
+                                      });
+}
+
+using EPoint = Epeck::Point_2;
+
+/// Exact ring (outer CCW or hole CW) in canonical form: no vertex strictly between its neighbours on one line
+/// (so the corners of the region only, whatever subdivisions the arrangement kept), the requested orientation,
+/// starting at the lexicographically smallest vertex (among repeated occurrences of it, at the rotation whose
+/// vertex sequence is smallest). All predicates exact: the result is a function of the exact ring's point set.
+std::vector<EPoint> canonical_ring(const CGAL::Polygon_2<Epeck>& ring, bool ccw) {
+  std::vector<EPoint> v(ring.vertices_begin(), ring.vertices_end());
+  bool changed = true;
+  while (changed && v.size() > 3) {
+    changed = false;
+    std::vector<EPoint> kept;
+    kept.reserve(v.size());
+    const std::size_t n = v.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      const EPoint& prev = kept.empty() ? v[(i + n - 1) % n] : kept.back();
+      const EPoint& next = v[(i + 1) % n];
+      if (CGAL::collinear(prev, v[i], next) && CGAL::collinear_are_strictly_ordered_along_line(prev, v[i], next)) {
+        changed = true;
+        continue;
+      }
+      kept.push_back(v[i]);
+    }
+    v = std::move(kept);
+  }
+  if (v.size() < 3) return v;
+  // Orientation from the exact signed area (a pinched ring is not simple, so no Polygon_2::orientation()).
+  Epeck::FT area2 = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const EPoint& a = v[i];
+    const EPoint& b = v[(i + 1) % v.size()];
+    area2 += a.x() * b.y() - a.y() * b.x();
+  }
+  if ((CGAL::sign(area2) == CGAL::POSITIVE) != ccw) std::reverse(v.begin(), v.end());
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    const auto c = CGAL::compare_xy(v[i], v[best]);
+    if (c == CGAL::SMALLER) {
+      best = i;
+    } else if (c == CGAL::EQUAL) {  // a vertex visited twice: the smaller rotation
+      for (std::size_t k = 1; k < v.size(); ++k) {
+        const auto d = CGAL::compare_xy(v[(i + k) % v.size()], v[(best + k) % v.size()]);
+        if (d == CGAL::EQUAL) continue;
+        if (d == CGAL::SMALLER) best = i;
+        break;
+      }
+    }
+  }
+  std::rotate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(best), v.end());
+  return v;
+}
+
+Polygon2 rounded_ring(const std::vector<EPoint>& ring) {
+  Polygon2 r;
+  r.vertices.reserve(ring.size());
+  for (const auto& p : ring) r.vertices.emplace_back(correctly_rounded(p.x()), correctly_rounded(p.y()));
+  return r;
 }
 
 }  // namespace
+
+double correctly_rounded(const Epeck::FT& v) {
+  const auto approx = CGAL::to_interval(v);
+  if (approx.first == approx.second) return approx.first;  // an input coordinate (or any exactly known double)
+  const auto& e = v.exact();
+  using ET = std::decay_t<decltype(e)>;
+  constexpr double kInfD = std::numeric_limits<double>::infinity();
+  double d = CGAL::to_interval(e).first;
+  while (ET(d) > e) d = std::nextafter(d, -kInfD);
+  while (ET(std::nextafter(d, kInfD)) <= e) d = std::nextafter(d, kInfD);
+  if (ET(d) == e) return d;
+  const double up = std::nextafter(d, kInfD);  // d < e < up
+  const ET twice = e + e, mid2 = ET(d) + ET(up);
+  if (twice < mid2) return d;
+  if (twice > mid2) return up;
+  return (std::bit_cast<std::uint64_t>(d) & 1u) == 0 ? d : up;  // a tie: the even significand
+}
 
 std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons) {
   // Aggregated union (CGAL's divide-and-conquer join over all pieces at once): joining the pieces one by one
@@ -118,9 +196,9 @@ std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles
   std::vector<PolygonWithHoles2> r;
   r.reserve(out.size());
   for (const auto& pw : out) {
-    PolygonWithHoles2 q = from_cgal(pw);
-    q.outer = oriented(q.outer, true);
-    for (auto& h : q.holes) h = oriented(h, false);
+    PolygonWithHoles2 q;
+    q.outer = rounded_ring(canonical_ring(pw.outer_boundary(), true));
+    for (auto h = pw.holes_begin(); h != pw.holes_end(); ++h) q.holes.push_back(rounded_ring(canonical_ring(*h, false)));
     // Sliver holes (mean width 2 area / perimeter below the weld tolerance) are rounding artefacts of nearly
     // coincident edges the weld did not pair up: dropped, so they never depend on the frame.
     std::erase_if(q.holes, [](const Polygon2& h) {

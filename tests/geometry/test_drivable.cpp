@@ -11,6 +11,7 @@
 #include "cf/geometry/tolerance.hpp"
 #include "internal.hpp"
 #include "property.hpp"
+#include "weld.hpp"
 
 namespace cf::geometry {
 namespace {
@@ -383,6 +384,106 @@ TEST(DrivableProperty, WeldClosesMicroGapsUnderRigidMotion) {
       EXPECT_NEAR(area.inset_clearance(box), 1.5, 1e-6) << "box at x = " << x;
     }
   }
+}
+
+}  // namespace
+}  // namespace cf::geometry
+
+namespace cf::geometry {
+namespace {
+
+/// True when no vertex of one polygon lies within 2 cm (twice the weld tolerance) of another polygon's boundary
+/// unless exactly on one of its axis-parallel edges: then the weld leaves the region as it is.
+bool weld_keeps_region(const std::vector<PolygonWithHoles2>& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (const auto& q : p[i].outer.vertices)
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        if (j == i) continue;
+        const auto& v = p[j].outer.vertices;
+        for (std::size_t k = 0; k < v.size(); ++k) {
+          const Eigen::Vector2d &a = v[k], &b = v[(k + 1) % v.size()];
+          if (point_segment_distance(q, a, b) > 2.0 * tolerance::kWeld_m) continue;
+          const bool on = (a.y() == b.y() && q.y() == a.y() && q.x() >= std::min(a.x(), b.x()) && q.x() <= std::max(a.x(), b.x())) ||
+                          (a.x() == b.x() && q.x() == a.x() && q.y() >= std::min(a.y(), b.y()) && q.y() <= std::max(a.y(), b.y()));
+          if (!on) return false;
+        }
+      }
+  return true;
+}
+
+// A union vertex where two input edges cross is converted to the double nearest its exact value: the crossing of
+// B's edge y = (2x - 1) / 3 + c with A's right edge x = 1 is (1, 1/3 + c), and (3c + 1) / 3 in double arithmetic is
+// that value correctly rounded (one IEEE division of exact integers).
+TEST(DrivableCanonical, ConstructedVerticesAreCorrectlyRounded) {
+  for (const double c : {0.0, 1000.0, -77.0, 4.3e6}) {
+    const Polygon2 a = rect(0, c, 1, c + 1);
+    const Polygon2 b{{{-1, c - 1}, {2, c - 1}, {2, c + 1}}};  // edge from (-1, c - 1) to (2, c + 1)
+    const DrivableArea area({PolygonWithHoles2{a, {}}, PolygonWithHoles2{b, {}}});
+    ASSERT_EQ(area.polygons().size(), 1u);
+    const auto& v = area.polygons()[0].outer.vertices;
+    const Eigen::Vector2d want(1.0, (3.0 * c + 1.0) / 3.0);
+    EXPECT_NE(std::find(v.begin(), v.end(), want), v.end()) << "c = " << repr(c);
+  }
+}
+
+// Random unions: the union's rings are a function of the region only. The same polygons in any order, with
+// extra polygons inside others, with axis-parallel rectangles split into two overlapping halves, give the same
+// vertex lists bit for bit; no ring has a vertex strictly between its neighbours on one line; each ring starts
+// at its lexicographically smallest vertex.
+TEST(DrivableCanonical, SameRegionGivesIdenticalRings) {
+  test::Rng rng(0x5eed0c01);
+  int tested = 0;
+  for (int c = 0; c < 60; ++c) {
+    const Eigen::Vector2d off = c % 2 ? Eigen::Vector2d(5.0e5, 4.3e6) : Eigen::Vector2d(0, 0);
+    std::vector<PolygonWithHoles2> base, variant;
+    for (int k = 0; k < 12; ++k) {
+      const double x0 = rng.uniform(0, 40), y0 = rng.uniform(0, 40), w = rng.uniform(2, 12), h = rng.uniform(2, 12);
+      if (k % 3 == 0) {  // rotated box (kept whole)
+        const OrientedBox b{off + Eigen::Vector2d(x0, y0), rng.uniform(-3, 3), 0.5 * w, 0.5 * h};
+        const auto cs = b.corners();
+        const PolygonWithHoles2 p{Polygon2{{cs.begin(), cs.end()}}, {}};
+        base.push_back(p);
+        variant.push_back(p);
+        continue;
+      }
+      const double X0 = off.x() + x0, Y0 = off.y() + y0, X1 = X0 + w, Y1 = Y0 + h;
+      base.push_back({rect(X0, Y0, X1, Y1), {}});
+      const double m0 = X0 + rng.uniform(0.2, 0.45) * w, m1 = X0 + rng.uniform(0.55, 0.8) * w;
+      variant.push_back({rect(X0, Y0, m1, Y1), {}});
+      variant.push_back({rect(m0, Y0, X1, Y1), {}});
+      variant.push_back({rect(m0, Y0 + 0.25 * h, m1, Y1 - 0.25 * h), {}});  // inside the others
+    }
+    for (std::size_t i = variant.size(); i > 1; --i) std::swap(variant[i - 1], variant[rng.bits() % i]);
+    // The weld (1 cm snapping) would make the regions differ: only inputs it leaves alone.
+    if (!weld_keeps_region(base) || !weld_keeps_region(variant)) continue;
+    ++tested;
+    SCOPED_TRACE("case " + std::to_string(c));
+    const DrivableArea a(base), b(variant);
+    ASSERT_EQ(a.polygons().size(), b.polygons().size());
+    for (std::size_t i = 0; i < a.polygons().size(); ++i) {
+      const auto& p = a.polygons()[i];
+      const auto& q = b.polygons()[i];
+      EXPECT_EQ(p.outer.vertices, q.outer.vertices) << "polygon " << i;
+      ASSERT_EQ(p.holes.size(), q.holes.size());
+      for (std::size_t h = 0; h < p.holes.size(); ++h) EXPECT_EQ(p.holes[h].vertices, q.holes[h].vertices);
+      std::vector<const Polygon2*> rings{&p.outer};
+      for (const auto& h : p.holes) rings.push_back(&h);
+      for (const Polygon2* r : rings) {
+        const auto& v = r->vertices;
+        const std::size_t n = v.size();
+        for (std::size_t k = 0; k < n; ++k) {
+          const Eigen::Vector2d &u = v[(k + n - 1) % n], &w = v[(k + 1) % n];
+          const bool straight = detail::cross2(v[k] - u, w - v[k]) == 0.0 && (v[k] - u).dot(w - v[k]) > 0.0;
+          // Exactly collinear doubles only when the exact corners were (rounding can make near-collinear
+          // exact corners collinear, never the reverse for input vertices): axis-parallel runs must be gone.
+          if (u.y() == v[k].y() && v[k].y() == w.y()) EXPECT_FALSE(straight) << "ring vertex " << repr(v[k]);
+          if (u.x() == v[k].x() && v[k].x() == w.x()) EXPECT_FALSE(straight) << "ring vertex " << repr(v[k]);
+          EXPECT_FALSE(std::make_pair(v[k].x(), v[k].y()) < std::make_pair(v[0].x(), v[0].y()));
+        }
+      }
+    }
+  }
+  EXPECT_GE(tested, 30);
 }
 
 }  // namespace
