@@ -5,6 +5,11 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
+#include <list>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <unordered_map>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -13,6 +18,7 @@
 #include <string>
 #include <tuple>
 
+#include "cf/base/polygon_hash.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/tolerance.hpp"
 #include "cf/geometry/polygon.hpp"
@@ -159,9 +165,13 @@ double correctly_rounded(const Epeck::FT& v) {
   return (std::bit_cast<std::uint64_t>(d) & 1u) == 0 ? d : up;  // a tie: the even significand
 }
 
-std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons) {
-  // Aggregated union (CGAL's divide-and-conquer join over all pieces at once): joining the pieces one by one
-  // re-sweeps the growing arrangement for every piece, quadratic in the number of lane polygons.
+namespace {
+
+using EPolygon = CGAL::Polygon_with_holes_2<Epeck>;
+
+/// The input validated (every ring simple) and welded (shared edges bit for bit); a ring the weld made
+/// non-simple keeps its input shape.
+std::vector<PolygonWithHoles2> welded_input(const std::vector<PolygonWithHoles2>& polygons) {
   for (std::size_t i = 0; i < polygons.size(); ++i) {
     if (auto why = simplicity_problem(polygons[i].outer))
       throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " outer ring: " + *why);
@@ -169,7 +179,6 @@ std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles
       if (auto why = simplicity_problem(polygons[i].holes[h]))
         throw GeometryError("DrivableArea: polygon " + std::to_string(i) + " hole " + std::to_string(h) + ": " + *why);
   }
-  // Weld adjacent polygons (shared edges bit for bit); a ring the weld made non-simple keeps its input shape.
   std::vector<PolygonWithHoles2> welded = weld_polygons(polygons, tolerance::kWeld_m);
   for (std::size_t i = 0; i < welded.size(); ++i) {
     auto keep = [](Polygon2& w, const Polygon2& in) {
@@ -178,21 +187,152 @@ std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles
     keep(welded[i].outer, polygons[i].outer);
     for (std::size_t h = 0; h < welded[i].holes.size(); ++h) keep(welded[i].holes[h], polygons[i].holes[h]);
   }
-  std::vector<CGAL::Polygon_with_holes_2<Epeck>> pieces;
-  pieces.reserve(welded.size());
-  for (const auto& pw : welded) {
-    if (pw.holes.empty()) {
-      pieces.emplace_back(to_cgal<Epeck>(oriented(pw.outer, true)));
-      continue;
-    }
-    CGAL::Polygon_set_2<Epeck> piece(to_cgal<Epeck>(oriented(pw.outer, true)));
-    for (const auto& hole : pw.holes) piece.difference(to_cgal<Epeck>(oriented(hole, true)));
-    piece.polygons_with_holes(std::back_inserter(pieces));
+  return welded;
+}
+
+/// One welded polygon as exact pieces (its holes subtracted).
+void add_exact(const PolygonWithHoles2& pw, std::vector<EPolygon>& out) {
+  if (pw.holes.empty()) {
+    out.emplace_back(to_cgal<Epeck>(oriented(pw.outer, true)));
+    return;
   }
+  CGAL::Polygon_set_2<Epeck> piece(to_cgal<Epeck>(oriented(pw.outer, true)));
+  for (const auto& hole : pw.holes) piece.difference(to_cgal<Epeck>(oriented(hole, true)));
+  piece.polygons_with_holes(std::back_inserter(out));
+}
+
+/// Exact union of exact pieces. Aggregated (CGAL's divide-and-conquer join over all pieces at once): joining
+/// the pieces one by one re-sweeps the growing arrangement for every piece, quadratic in their number.
+std::vector<EPolygon> exact_union(const std::vector<EPolygon>& pieces) {
   CGAL::Polygon_set_2<Epeck> all;
   if (!pieces.empty()) all.join(pieces.begin(), pieces.end());
-  std::vector<CGAL::Polygon_with_holes_2<Epeck>> out;
+  std::vector<EPolygon> out;
   all.polygons_with_holes(std::back_inserter(out));
+  return out;
+}
+
+// Pre-merged groups: the cached exact unions are shared between threads (CGAL's lazy numbers are reference
+// counted atomically and evaluated under std::call_once only when CGAL_HAS_THREADS is defined).
+#ifndef CGAL_HAS_THREADS
+#error "cf_geometry shares exact CGAL objects between threads: CGAL_HAS_THREADS must be defined"
+#endif
+
+/// Tile side (m) of the pre-merge groups: a polygon belongs to the tile holding its bounding-box centre, a rule
+/// that does not depend on the crop, so crops that overlap share the groups of their common interior. It
+/// affects speed only: any grouping gives the same exact region, and the output is a function of the region.
+constexpr double kGroupTile_m = 128.0;
+
+/// Exact unions of welded polygon groups, shared by every scene and thread. A key is the group's welded polygons
+/// (compared vertex for vertex on a hash match), so a hit is the union of exactly these polygons. Bounded: at most
+/// kMaxVertices input vertices in all (about 150 bytes of exact objects each); the least recently used go first.
+class GroupCache {
+ public:
+  static constexpr std::size_t kMaxVertices = 400'000;
+
+  std::shared_ptr<const std::vector<EPolygon>> get(const std::vector<PolygonWithHoles2>& group) {
+    std::uint64_t h = kFnvOffset;
+    std::size_t n = 0;
+    for (const auto& p : group) {
+      h = (hash_polygon(p, h) ^ 0x51afd7ed558ccd1bull) * 1099511628211ull;
+      n += p.outer.vertices.size();
+      for (const auto& r : p.holes) n += r.vertices.size();
+    }
+    {
+      std::lock_guard<std::mutex> lk(mu_);
+      if (auto it = find(h, group); it != lru_.end()) {
+        lru_.splice(lru_.begin(), lru_, it);
+        ++stats_.hits;
+        return it->pieces;
+      }
+      ++stats_.misses;
+    }
+    std::vector<EPolygon> exact;
+    for (const auto& pw : group) add_exact(pw, exact);
+    auto pieces = std::make_shared<const std::vector<EPolygon>>(exact_union(exact));
+    if (n > kMaxVertices) return pieces;
+    std::lock_guard<std::mutex> lk(mu_);
+    if (auto it = find(h, group); it != lru_.end()) return it->pieces;  // another thread built it meanwhile
+    while (!lru_.empty() && vertices_ + n > kMaxVertices) {
+      vertices_ -= lru_.back().vertices;
+      auto range = by_hash_.equal_range(lru_.back().hash);
+      for (auto it = range.first; it != range.second; ++it)
+        if (it->second == std::prev(lru_.end())) {
+          by_hash_.erase(it);
+          break;
+        }
+      lru_.pop_back();
+    }
+    lru_.push_front(Entry{h, group, pieces, n});
+    by_hash_.emplace(h, lru_.begin());
+    vertices_ += n;
+    return pieces;
+  }
+
+  GroupCacheStats stats() {
+    std::lock_guard<std::mutex> lk(mu_);
+    return stats_;
+  }
+
+ private:
+  struct Entry {
+    std::uint64_t hash = 0;
+    std::vector<PolygonWithHoles2> key;
+    std::shared_ptr<const std::vector<EPolygon>> pieces;
+    std::size_t vertices = 0;
+  };
+  static bool same(const std::vector<PolygonWithHoles2>& a, const std::vector<PolygonWithHoles2>& b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i].outer.vertices != b[i].outer.vertices || a[i].holes.size() != b[i].holes.size()) return false;
+      for (std::size_t k = 0; k < a[i].holes.size(); ++k)
+        if (a[i].holes[k].vertices != b[i].holes[k].vertices) return false;
+    }
+    return true;
+  }
+  std::list<Entry>::iterator find(std::uint64_t h, const std::vector<PolygonWithHoles2>& group) {
+    auto range = by_hash_.equal_range(h);
+    for (auto it = range.first; it != range.second; ++it)
+      if (same(it->second->key, group)) return it->second;
+    return lru_.end();
+  }
+  std::mutex mu_;
+  std::list<Entry> lru_;  // most recently used first
+  std::unordered_multimap<std::uint64_t, std::list<Entry>::iterator> by_hash_;
+  std::size_t vertices_ = 0;
+  GroupCacheStats stats_;
+};
+
+GroupCache& group_cache() {
+  static GroupCache cache;
+  return cache;
+}
+
+/// The exact pieces of the welded polygons grouped by tile: a group of one polygon as it is, a larger group as
+/// its (cached) exact union.
+void group_union_pieces(const std::vector<PolygonWithHoles2>& welded, std::vector<EPolygon>& pieces) {
+  GroupCache& cache = group_cache();
+  std::map<std::pair<long long, long long>, std::vector<std::size_t>> tiles;
+  for (std::size_t i = 0; i < welded.size(); ++i) {
+    Eigen::Vector2d lo = welded[i].outer.vertices.front(), hi = lo;
+    for (const auto& v : welded[i].outer.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    auto tile = [](double c) { return static_cast<long long>(std::clamp(std::floor(c / kGroupTile_m), -1e15, 1e15)); };
+    tiles[{tile(0.5 * (lo.x() + hi.x())), tile(0.5 * (lo.y() + hi.y()))}].push_back(i);
+  }
+  std::vector<PolygonWithHoles2> group;
+  for (const auto& [key, members] : tiles) {
+    if (members.size() == 1) {
+      add_exact(welded[members.front()], pieces);
+      continue;
+    }
+    group.clear();
+    for (std::size_t i : members) group.push_back(welded[i]);
+    const auto merged = cache.get(group);
+    pieces.insert(pieces.end(), merged->begin(), merged->end());
+  }
+}
+
+/// The exact union as doubles: canonical rings, correctly rounded, sliver holes dropped, in a total order.
+std::vector<PolygonWithHoles2> canonical_output(const std::vector<EPolygon>& out) {
   std::vector<PolygonWithHoles2> r;
   r.reserve(out.size());
   for (const auto& pw : out) {
@@ -211,6 +351,22 @@ std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles
   }
   std::sort(r.begin(), r.end(), [](const PolygonWithHoles2& a, const PolygonWithHoles2& b) { return ring_less(a.outer, b.outer); });
   return r;
+}
+
+}  // namespace
+
+GroupCacheStats group_cache_stats() { return group_cache().stats(); }
+
+std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons, UnionPath path) {
+  const std::vector<PolygonWithHoles2> welded = welded_input(polygons);
+  std::vector<EPolygon> pieces;
+  pieces.reserve(welded.size());
+  if (path == UnionPath::kDirect) {
+    for (const auto& pw : welded) add_exact(pw, pieces);
+  } else {
+    group_union_pieces(welded, pieces);
+  }
+  return canonical_output(exact_union(pieces));
 }
 
 }  // namespace detail
