@@ -113,27 +113,41 @@ std::vector<EPoint> canonical_ring(const CGAL::Polygon_2<Epeck>& ring, bool ccw)
     v = std::move(kept);
   }
   if (v.size() < 3) return v;
-  // Orientation from the exact signed area (a pinched ring is not simple, so no Polygon_2::orientation()).
-  Epeck::FT area2 = 0;
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    const EPoint& a = v[i];
-    const EPoint& b = v[(i + 1) % v.size()];
-    area2 += a.x() * b.y() - a.y() * b.x();
-  }
-  if ((CGAL::sign(area2) == CGAL::POSITIVE) != ccw) std::reverse(v.begin(), v.end());
-  std::size_t best = 0;
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    const auto c = CGAL::compare_xy(v[i], v[best]);
-    if (c == CGAL::SMALLER) {
-      best = i;
-    } else if (c == CGAL::EQUAL) {  // a vertex visited twice: the smaller rotation
-      for (std::size_t k = 1; k < v.size(); ++k) {
-        const auto d = CGAL::compare_xy(v[(i + k) % v.size()], v[(best + k) % v.size()]);
-        if (d == CGAL::EQUAL) continue;
-        if (d == CGAL::SMALLER) best = i;
-        break;
+  // The start: the smallest vertex; a vertex visited twice (a pinch) starts the smaller rotation.
+  bool repeated = false;
+  auto smallest = [&] {
+    std::size_t best = 0;
+    repeated = false;
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      const auto c = CGAL::compare_xy(v[i], v[best]);
+      if (c == CGAL::SMALLER) {
+        best = i;
+        repeated = false;
+      } else if (c == CGAL::EQUAL) {
+        repeated = true;
+        for (std::size_t k = 1; k < v.size(); ++k) {
+          const auto d = CGAL::compare_xy(v[(i + k) % v.size()], v[(best + k) % v.size()]);
+          if (d == CGAL::EQUAL) continue;
+          if (d == CGAL::SMALLER) best = i;
+          break;
+        }
       }
     }
+    return best;
+  };
+  std::size_t best = smallest();
+  // Orientation: the turn at the smallest vertex (a convex corner of the ring), exactly; at a pinch or spike
+  // there, the sign of the exact signed area.
+  CGAL::Orientation turn = CGAL::COLLINEAR;
+  if (!repeated) turn = CGAL::orientation(v[(best + v.size() - 1) % v.size()], v[best], v[(best + 1) % v.size()]);
+  if (turn == CGAL::COLLINEAR) {  // a pinch or a spike at the smallest vertex
+    Epeck::FT area2 = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) area2 += v[i].x() * v[(i + 1) % v.size()].y() - v[i].y() * v[(i + 1) % v.size()].x();
+    turn = CGAL::sign(area2) == CGAL::POSITIVE ? CGAL::LEFT_TURN : CGAL::RIGHT_TURN;
+  }
+  if ((turn == CGAL::LEFT_TURN) != ccw) {
+    std::reverse(v.begin(), v.end());
+    best = smallest();
   }
   std::rotate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(best), v.end());
   return v;
