@@ -1,6 +1,8 @@
 #include "cf/geometry/drivable.hpp"
 
+#include <gmp.h>
 #include <gtest/gtest.h>
+#include <mpfr.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -423,6 +425,55 @@ TEST(DrivableCanonical, ConstructedVerticesAreCorrectlyRounded) {
     const auto& v = area.polygons()[0].outer.vertices;
     const Eigen::Vector2d want(1.0, (3.0 * c + 1.0) / 3.0);
     EXPECT_NE(std::find(v.begin(), v.end(), want), v.end()) << "c = " << repr(c);
+  }
+}
+
+/// The double nearest y0 + (a - x0) (y1 - y0) / (x1 - x0) (exact rational of the doubles), by GMP and MPFR
+/// (round to nearest at 53 bits): an oracle independent of the library's rounding.
+double crossing_y_nearest(double a, double x0, double y0, double x1, double y1) {
+  mpq_t q, t, u;
+  mpq_inits(q, t, u, nullptr);
+  mpq_set_d(q, a);
+  mpq_set_d(t, x0);
+  mpq_sub(q, q, t);  // a - x0
+  mpq_set_d(t, y1);
+  mpq_set_d(u, y0);
+  mpq_sub(t, t, u);  // y1 - y0
+  mpq_mul(q, q, t);
+  mpq_set_d(t, x1);
+  mpq_set_d(u, x0);
+  mpq_sub(t, t, u);  // x1 - x0
+  mpq_div(q, q, t);
+  mpq_set_d(t, y0);
+  mpq_add(q, q, t);
+  mpfr_t m;
+  mpfr_init2(m, 53);
+  mpfr_set_q(m, q, MPFR_RNDN);
+  const double r = mpfr_get_d(m, MPFR_RNDN);
+  mpfr_clear(m);
+  mpq_clears(q, t, u, nullptr);
+  return r;
+}
+
+// Random crossings of a triangle's edges with a box's right edge x = a: both crossing vertices of the union are
+// the doubles nearest the exact crossings (GMP/MPFR oracle), at small and at UTM-like coordinates.
+TEST(DrivableCanonical, RandomCrossingsMatchAnIndependentCorrectRounding) {
+  test::Rng rng(0x5eed0c02);
+  for (int c = 0; c < 200; ++c) {
+    const double a = c % 2 ? rng.uniform(-50, 50) : rng.uniform(5.0e5, 6.0e5);
+    const double yc = c % 2 ? rng.uniform(-50, 50) : rng.uniform(4.3e6, 4.4e6);
+    const Polygon2 box = rect(a - 2.0, yc - 5.0, a, yc + 5.0);
+    const Eigen::Vector2d p0(a - rng.uniform(0.5, 1.5), yc + rng.uniform(-1, 1));
+    const Eigen::Vector2d p1(a + rng.uniform(0.5, 3.0), yc + rng.uniform(1.5, 3.0));
+    const Eigen::Vector2d p2(p1.x(), yc - rng.uniform(1.5, 3.0));
+    const DrivableArea area({PolygonWithHoles2{box, {}}, PolygonWithHoles2{Polygon2{{p0, p2, p1}}, {}}});
+    ASSERT_EQ(area.polygons().size(), 1u);
+    const auto& v = area.polygons()[0].outer.vertices;
+    for (const Eigen::Vector2d& q : {p1, p2}) {
+      const Eigen::Vector2d want(a, crossing_y_nearest(a, p0.x(), p0.y(), q.x(), q.y()));
+      EXPECT_NE(std::find(v.begin(), v.end(), want), v.end())
+          << "case " << c << ": crossing " << repr(want) << " of " << repr(p0) << " - " << repr(q) << " with x = " << repr(a);
+    }
   }
 }
 
