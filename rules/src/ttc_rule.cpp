@@ -52,7 +52,9 @@ OwnLanes own_lanes(const CheckContext& ctx, std::vector<std::size_t>& tmp) {
   for (std::size_t k = 0; k < states.size(); ++k)
     for (const std::size_t li : detail::state_lanes(ctx, k, tmp))
       if (std::find(origin.begin(), origin.end(), li) == origin.end()) entered.push_back(li);
-  const auto not_entered = [&](std::size_t li) { return std::find(entered.begin(), entered.end(), li) == entered.end(); };
+  const auto not_entered = [&](std::size_t li) {
+    return std::find(entered.begin(), entered.end(), li) == entered.end();
+  };
   OwnLanes out;
   out.ego_in_no_lane = origin.empty();
   for (const std::size_t li : origin)
@@ -194,16 +196,17 @@ void constant_velocity_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimu
   const CandidateTracks tracks(ctx);
   std::vector<std::size_t> tmp;
   for_each_ttc_sample(ctx, [&](const SampleEgo& se) {
-    const auto& [t_us, box, ex, ve, re, k] = se;
-    const OrientedBox& e = *box;
-    const AgentSampleRow* row = geo.agent_sample_row(k);
+    const OrientedBox& e = *se.box;  // (not a structured binding: clang 14 cannot capture those in lambdas)
+    const Eigen::Vector2d &ex = se.ex, &ve = se.ve;
+    const AgentSampleRow* row = geo.agent_sample_row(se.k);
     for (std::size_t i = 0; i < tracks.track.size(); ++i) {
       const auto& track = *tracks.track[i];
       const auto relevant = [&] {
-        return !behind_in_own_lane(geo, own, e, ex, track.boxes[std::min(k, track.boxes.size() - 1)], tmp);
+        return !behind_in_own_lane(geo, own, e, ex, track.boxes[std::min(se.k, track.boxes.size() - 1)], tmp);
       };
-      const auto ttc = constant_velocity_pair(tc, e, ve, re, track, tracks.reactive[i] ? nullptr : row, i, k, relevant);
-      if (ttc) m.add(*ttc, i, t_us, ctx.thresholds);
+      const auto ttc =
+          constant_velocity_pair(tc, e, ve, se.radius, track, tracks.reactive[i] ? nullptr : row, i, se.k, relevant);
+      if (ttc) m.add(*ttc, i, se.t_us, ctx.thresholds);
     }
   });
 }
@@ -221,8 +224,8 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
   const bool on_grid = step_us > 0 && step_us % geo.substep_us() == 0;
   std::vector<std::size_t> tmp, near;
   for_each_ttc_sample(ctx, [&](const SampleEgo& se) {
-    const auto& [t_us, box, ex, ve, re, k] = se;
-    const OrientedBox& e = *box;
+    const OrientedBox& e = *se.box;  // (not a structured binding: clang 14 cannot capture those in lambdas)
+    const Eigen::Vector2d &ex = se.ex, &ve = se.ve;
     // Only steps before the minimum so far can lower it (and every failing one is below it while none failed).
     const double reach_s = std::min(tc.projection_horizon_s, m.best);
     OrientedBox e_end = e;
@@ -234,7 +237,7 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
     ego_span.min -= Eigen::Vector2d::Constant(1e-5);
     ego_span.max += Eigen::Vector2d::Constant(1e-5);
     // The scene's table holds each logged agent's bounding box over the whole projection from this sample.
-    const AgentSampleRow* row = on_grid ? geo.agent_sample_row(k) : nullptr;
+    const AgentSampleRow* row = on_grid ? geo.agent_sample_row(se.k) : nullptr;
     // The agents that may meet the projection, in index order: the reactive ones and the logged ones whose span
     // meets the ego's (one pass over the table's arrays).
     near.clear();
@@ -251,21 +254,21 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
     for (const std::size_t i : near) {
       const auto& track = *tracks.track[i];
       const auto relevant = [&] {
-        return !behind_in_own_lane(geo, own, e, ex, cf::geometry::box_on_track(track, t_us, geo.substep_us()), tmp);
+        return !behind_in_own_lane(geo, own, e, ex, cf::geometry::box_on_track(track, se.t_us, geo.substep_us()), tmp);
       };
       std::optional<double> ttc;
       if (tracks.reactive[i]) {
         // A follower the candidate makes react: its reaction is what the TTC measures the time for, so it is
         // projected from its reactive state at the sample (its reactive future is judged by
         // safety.follower_braking and safety.clearance).
-        ttc = constant_velocity_pair(tc, e, ve, re, track, nullptr, i, k, relevant);
+        ttc = constant_velocity_pair(tc, e, ve, se.radius, track, nullptr, i, se.k, relevant);
       } else {
         if (!relevant()) continue;
-        ttc = cf::geometry::time_to_collision_along(e, ve, track, t_us, geo.substep_us(), tc.projection_horizon_s,
+        ttc = cf::geometry::time_to_collision_along(e, ve, track, se.t_us, geo.substep_us(), tc.projection_horizon_s,
                                                     tc.step_s, m.best);
       }
       if (!ttc) continue;
-      m.add(*ttc, i, t_us, ctx.thresholds);
+      m.add(*ttc, i, se.t_us, ctx.thresholds);
     }
   });
 }
