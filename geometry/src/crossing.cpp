@@ -199,14 +199,18 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
   //  - a leaf's hull (of its two end boxes) lies within lambda * D of its first box (lambda = leaf /
   //    interval), and its inflation radius is at most the interval's sagitta r (1 - cos(dyaw / 2));
   //  - so the bound below is a lower bound of every leaf hull's distance from every segment, beyond its
-  //    inflation. may_intersect rejects a leaf when one of its axes (hull edge normals, segment normals,
+  //    inflation (the sagitta taken as r dyaw^2 / 8 >= r (1 - cos(dyaw / 2)), no cosine per state: a bound
+  //    at most smaller, so an interval is skipped only where it was before, and refining one that the exact
+  //    sagitta would have skipped finds no contact either, by the argument here). may_intersect rejects a leaf when one of its axes (hull edge normals, segment normals,
   //    centroid axis) shows a gap above the inflation; the hull of two rectangles has interior angles of at
   //    least 90 degrees, so some edge or segment normal shows at least 1/sqrt(2) of the Euclidean gap, and a
   //    gap above kSweepSkip_m (1 mm, about 10^4 times the sagitta of a 1 ms leaf at any realistic yaw rate)
   //    is always rejected. Skipping therefore changes nothing.
   std::vector<std::size_t> near;  // segments whose box meets the interval's box (the only ones tested)
   double prev_d = 0.0;
+  double prev_hd = detail::half_diagonal(es.front().box);  // half_diagonal(es[k - 1].box)
   for (std::size_t k = 0; k < es.size(); ++k) {
+    const double hd = k == 0 ? prev_hd : detail::half_diagonal(es[k].box);
     const double d = state_distance(es[k].box);
     res.min_distance_m = std::min(res.min_distance_m, d);
     if (!res.first_within_us && d <= within_m) res.first_within_us = es[k].t_us;
@@ -214,17 +218,17 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
       if (d == 0.0) res.first_contact_us = es[0].t_us;
     } else if (!res.first_contact_us) {
       const OrientedBox &e0 = es[k - 1].box, &e1 = es[k].box;
-      const double r = std::max(detail::half_diagonal(e0), detail::half_diagonal(e1));
+      const double r = std::max(prev_hd, hd);
       const double dyaw = std::abs(wrap_angle(e1.yaw_rad - e0.yaw_rad));
       const double move = (e1.center - e0.center).norm() + r * dyaw + std::abs(e1.half_length_m - e0.half_length_m) +
                           std::abs(e1.half_width_m - e0.half_width_m);
       const double span = static_cast<double>(es[k].t_us - es[k - 1].t_us);
       const double leaf = span > 0.0 ? std::min(1.0, static_cast<double>(tolerance::kRefine_us) / span) : 1.0;
-      const double bound = 0.5 * (prev_d + d - move) - leaf * move - r * (1.0 - std::cos(0.5 * dyaw));
+      const double bound = 0.5 * (prev_d + d - move) - leaf * move - 0.125 * r * dyaw * dyaw;
       if (!(bound > kSweepSkip_m)) {
         detail::Aabb ia;
-        ia.add_disk(e0.center, detail::half_diagonal(e0));
-        ia.add_disk(e1.center, detail::half_diagonal(e1));
+        ia.add_disk(e0.center, prev_hd);
+        ia.add_disk(e1.center, hd);
         if (overlaps(ia, line.all_)) {
           near.clear();
           line.for_chunks([&](const Box& b) { return !overlaps(ia, b); },
@@ -246,6 +250,7 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
       }
     }
     prev_d = d;
+    prev_hd = hd;
   }
   res.start_left = line.side_of(es.front().box.center) > 0.0;
   res.centre_crossed = (line.side_of(es.back().box.center) > 0.0) != res.start_left;
