@@ -90,7 +90,22 @@ double scaled_speed(const cf::scene::Trajectory& tr, const std::vector<std::size
   return tr.speed_mps[idx[n]] * 0.5 * (before + after);
 }
 
-Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size_t j, const TrackerConfig& cfg) {
+/// cos and sin of the heading of every used sample (idx order): each is read by the two intervals it ends and
+/// by its sample error, computed once (the same doubles as std::cos / std::sin at each use).
+struct SampleHeadings {
+  std::vector<double> c, s;
+  SampleHeadings(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx) : c(idx.size()), s(idx.size()) {
+    for (std::size_t n = 0; n < idx.size(); ++n) {
+      c[n] = std::cos(tr.pose[idx[n]].yaw_rad);
+      s[n] = std::sin(tr.pose[idx[n]].yaw_rad);
+    }
+  }
+};
+
+/// Interval idx[n] .. idx[n + 1]; `max_curvature` = tan(max_steer) / L (the same for every interval).
+Interval make_interval(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx,
+                       const SampleHeadings& heading, std::size_t n, double max_curvature) {
+  const std::size_t i = idx[n], j = idx[n + 1];
   Interval iv;
   iv.p0 = tr.pose[i].position;
   iv.p1 = tr.pose[j].position;
@@ -104,12 +119,12 @@ Interval make_interval(const cf::scene::Trajectory& tr, std::size_t i, std::size
   if (iv.standing) iv.backward = false;
   iv.length_m = iv.standing ? 0.0 : arc_length(chord, iv.dpsi_rad);
   const double c = iv.standing ? 0.0 : iv.backward ? -chord : chord;
-  iv.m0 = c * Eigen::Vector2d(std::cos(iv.yaw0), std::sin(iv.yaw0));
-  iv.m1 = c * Eigen::Vector2d(std::cos(tr.pose[j].yaw_rad), std::sin(tr.pose[j].yaw_rad));
+  iv.m0 = c * Eigen::Vector2d(heading.c[n], heading.s[n]);
+  iv.m1 = c * Eigen::Vector2d(heading.c[n + 1], heading.s[n + 1]);
   iv.v0 = tr.speed_mps[i];
   iv.v1 = tr.speed_mps[j];
   iv.dt_s = static_cast<double>(tr.t_us[j] - tr.t_us[i]) * 1e-6;
-  iv.max_curvature = std::tan(cfg.limits.max_steer_rad) / cfg.limits.wheelbase_m;
+  iv.max_curvature = max_curvature;
   return iv;
 }
 
@@ -157,13 +172,15 @@ RefPoint interval_at(const Interval& iv, double f) {
 
 /// The reference at every tick time, then `lookahead_steps` more ticks continuing the last interval.
 std::vector<RefPoint> reference_on_ticks(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx,
-                                         const std::vector<std::int64_t>& ticks, const TrackerConfig& cfg) {
+                                         const SampleHeadings& heading, const std::vector<std::int64_t>& ticks,
+                                         const TrackerConfig& cfg) {
   std::vector<RefPoint> ref;
   ref.reserve(ticks.size() + static_cast<std::size_t>(cfg.lookahead_steps));
   std::size_t seg = 0;  // interval idx[seg] .. idx[seg + 1]
   const std::vector<double> k = interval_speed_scales(tr, idx);
+  const double max_curvature = std::tan(cfg.limits.max_steer_rad) / cfg.limits.wheelbase_m;
   auto interval = [&](std::size_t n) {
-    Interval iv = make_interval(tr, idx[n], idx[n + 1], cfg);
+    Interval iv = make_interval(tr, idx, heading, n, max_curvature);
     iv.v0 = scaled_speed(tr, idx, k, n);
     iv.v1 = scaled_speed(tr, idx, k, n + 1);
     return iv;
@@ -275,7 +292,8 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerC
     out.t_us.push_back(std::min(t, t_end));
     if (t >= t_end) break;
   }
-  const std::vector<RefPoint> ref = reference_on_ticks(tr, idx, out.t_us, cfg);
+  const SampleHeadings heading(tr, idx);
+  const std::vector<RefPoint> ref = reference_on_ticks(tr, idx, heading, out.t_us, cfg);
 
   BicycleState s;
   s.pose = tr.pose[idx[0]];
@@ -304,7 +322,7 @@ cf::Result<TrackResult> track(const cf::scene::Trajectory& world, const TrackerC
     const std::size_t i = idx[n];
     const BicycleState got = out.state_at(tr.t_us[i]);
     const Eigen::Vector2d d = got.pose.position - tr.pose[i].position;
-    const double c = std::cos(tr.pose[i].yaw_rad), sn = std::sin(tr.pose[i].yaw_rad);
+    const double c = heading.c[n], sn = heading.s[n];
     SampleError e;
     e.t_us = tr.t_us[i];
     e.longitudinal_m = c * d.x() + sn * d.y();
