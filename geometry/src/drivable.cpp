@@ -60,6 +60,9 @@ struct DrivableArea::Impl {
 
   const std::vector<Segment>& segs() const { return tree.segments(); }
 
+  /// DrivableArea::inset_clearance, with the boundary search over `near`'s leaves where it serves the query.
+  double inset_clearance(const OrientedBox& box, double floor, const NearBoundary* near) const;
+
   // Clamped as doubles, then converted: a query far off the map (x = 1e20) is the border cell, and the
   // conversion of an out-of-range double to int (undefined behaviour) never happens.
   static int cell_of(double offset, double cell, int n) {
@@ -310,8 +313,35 @@ DrivableArea& DrivableArea::operator=(DrivableArea&&) noexcept = default;
 bool DrivableArea::empty() const { return impl_->tree.empty(); }
 const std::vector<PolygonWithHoles2>& DrivableArea::polygons() const { return impl_->polygons; }
 
-double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const {
+DrivableArea::NearBoundary DrivableArea::near_boundary(double lo_x, double lo_y, double hi_x, double hi_y,
+                                                       double reach_m) const {
   const Impl& a = *impl_;
+  NearBoundary near;
+  if (a.tree.empty() || !(reach_m > 0.0) || !std::isfinite(reach_m) || !(lo_x <= hi_x) || !(lo_y <= hi_y)) return near;
+  near.lo_x = lo_x, near.lo_y = lo_y, near.hi_x = hi_x, near.hi_y = hi_y;
+  near.reach_m = reach_m;
+  // At least the slack of any box inside the region (inset_clearance checks it): |centre| + hl + hw is at most
+  // the largest region coordinate plus the region's width and height.
+  const double extent = std::max({std::abs(lo_x), std::abs(lo_y), std::abs(hi_x), std::abs(hi_y)}) + (hi_x - lo_x) + (hi_y - lo_y);
+  near.slack_m = std::max(a.slack_m, slack_at(extent));
+  detail::Aabb region;
+  region.add(Eigen::Vector2d(lo_x, lo_y));
+  region.add(Eigen::Vector2d(hi_x, hi_y));
+  const double lim = reach_m + near.slack_m;
+  a.tree.leaves_within([&](const detail::Aabb& b) { return region.distance2(b); }, lim * lim, near.leaves);
+  return near;
+}
+
+double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const {
+  return impl_->inset_clearance(box, floor, nullptr);
+}
+
+double DrivableArea::inset_clearance(const OrientedBox& box, double floor, const NearBoundary& near) const {
+  return impl_->inset_clearance(box, floor, &near);
+}
+
+double DrivableArea::Impl::inset_clearance(const OrientedBox& box, double floor, const NearBoundary* near) const {
+  const Impl& a = *this;
   if (a.tree.empty()) return -kInf;
   const detail::BoxFrame frame(box);  // axes evaluated once (same values as axis_x() / axis_y() / corners())
   const Eigen::Vector2d ax = frame.ax, ay = frame.ay;
@@ -328,17 +358,25 @@ double DrivableArea::inset_clearance(const OrientedBox& box, double floor) const
   const double cap = floor > 0.0 ? floor : kInf;
   double d2_min = kInf, d_min = kInf;
   const double slack = std::max(a.slack_m, slack_at(std::max(std::abs(box.center.x()), std::abs(box.center.y())) + hl + hw));
-  a.tree.minimum([&](const detail::Aabb& b) { return q.distance2(b); },
-                 [&](const Segment& s) {
-                   const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
-                   const Eigen::Vector2d la(ra.dot(ax), ra.dot(ay)), lb(rb.dot(ax), rb.dot(ay));
-                   const double lim = std::min(d_min, cap) + slack;
-                   if (detail::local_segment_bbox_rect_distance2(la, lb, hl, hw) > lim * lim) return std::min(d_min, cap);
-                   const double d2 = detail::local_segment_rect_distance2(la, lb, hl, hw);
-                   if (d2 < d2_min) d2_min = d2, d_min = std::sqrt(d2);
-                   return std::min(d_min, cap);
-                 },
-                 slack, cap);
+  auto lower2 = [&](const detail::Aabb& b) { return q.distance2(b); };
+  auto visit = [&](const Segment& s) {
+    const Eigen::Vector2d ra = s.a - box.center, rb = s.b - box.center;
+    const Eigen::Vector2d la(ra.dot(ax), ra.dot(ay)), lb(rb.dot(ax), rb.dot(ay));
+    const double lim = std::min(d_min, cap) + slack;
+    if (detail::local_segment_bbox_rect_distance2(la, lb, hl, hw) > lim * lim) return std::min(d_min, cap);
+    const double d2 = detail::local_segment_rect_distance2(la, lb, hl, hw);
+    if (d2 < d2_min) d2_min = d2, d_min = std::sqrt(d2);
+    return std::min(d_min, cap);
+  };
+  // `near` serves the search when every segment outside its leaves is pruned by the whole index's search too:
+  // the box's AABB inside its region (so no AABB distance from the box is below the region's), a floor within
+  // its reach and a slack within its slack (so the search's limit, at most floor + slack, stays within the
+  // leaves' limit).
+  if (near != nullptr && floor > 0.0 && floor <= near->reach_m && slack <= near->slack_m && q.lo.x() >= near->lo_x &&
+      q.lo.y() >= near->lo_y && q.hi.x() <= near->hi_x && q.hi.y() <= near->hi_y)
+    a.tree.minimum_over(near->leaves, lower2, visit, slack, cap);
+  else
+    a.tree.minimum(lower2, visit, slack, cap);
   auto in_box = [&](const Eigen::Vector2d& p) {
     const Eigen::Vector2d r = p - box.center;
     return std::abs(r.dot(ax)) <= hl && std::abs(r.dot(ay)) <= hw;

@@ -4,6 +4,7 @@
 // of the visit, so results that are minima or "any" tests equal the linear scan's bit for bit.
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 #include "internal.hpp"
@@ -74,6 +75,50 @@ class SegmentTree {
       } else {
         if (dl <= lim2) stack[top++] = {l, dl};
         if (dr <= lim2) stack[top++] = {r, dr};
+      }
+    }
+  }
+
+  /// The leaves (node indices, in tree order) whose box has lower2(box) <= lim2, every node on the way
+  /// likewise: a superset of the leaves any minimum() with a smaller limit and a lower2 that is never below
+  /// this one visits.
+  template <class Lower2>
+  void leaves_within(Lower2&& lower2, double lim2, std::vector<int>& out) const {
+    if (nodes_.empty()) return;
+    int stack[kMaxDepth];
+    int top = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+      const int i = stack[--top];
+      const Node& nd = nodes_[static_cast<std::size_t>(i)];
+      if (lower2(nd.box) > lim2) continue;
+      if (nd.count > 0) {
+        out.push_back(i);
+        continue;
+      }
+      stack[top++] = stack_index(nd, false);
+      stack[top++] = stack_index(nd, true);
+    }
+  }
+
+  /// minimum() over the segments of `leaves` only (each leaf's box tested against the limit first, then its
+  /// segments as minimum() tests them). Where every segment outside them has lower2 above the limit
+  /// throughout (leaves_within with a limit at least minimum()'s first one), the minimum is minimum()'s: the
+  /// same segments can lower it, only the order differs.
+  template <class Lower2, class Visit>
+  void minimum_over(const std::vector<int>& leaves, Lower2&& lower2, Visit&& visit, double slack_m,
+                    double below_m = std::numeric_limits<double>::infinity()) const {
+    double lim2 = std::numeric_limits<double>::infinity();
+    if (below_m < std::numeric_limits<double>::infinity()) lim2 = (below_m + slack_m) * (below_m + slack_m);
+    for (const int i : leaves) {
+      const Node& nd = nodes_[static_cast<std::size_t>(i)];
+      if (lower2(nd.box) > lim2) continue;
+      for (int k = nd.first; k < nd.first + nd.count; ++k) {
+        const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
+        if (lower2(s.box) > lim2) continue;
+        const double best = visit(s);
+        if (best == 0.0) return;
+        lim2 = (best + slack_m) * (best + slack_m);
       }
     }
   }

@@ -289,6 +289,60 @@ TEST(DrivableProperty, PositiveFloorKeepsTheClearanceBelowItBitForBit) {
   EXPECT_GT(outside, 40);
 }
 
+// Property: the boundary near a region (`near_boundary`, the drivable-area rule's once-per-rollout search)
+// serves queries of boxes inside the region with floors up to its reach with the whole index's result: the same
+// double below the floor, a value >= floor otherwise; boxes outside the region or floors above the reach fall
+// back to the whole index. Regions along the corridor and around the island, some boxes poking out.
+TEST(DrivableProperty, NearBoundaryKeepsTheClearanceBelowTheFloorBitForBit) {
+  const std::vector<PolygonWithHoles2> polys = corridor_with_island(120);
+  const DrivableArea area(polys);
+  test::Rng rng(0x5eed1410);
+  int exact = 0, floored = 0, served = 0, unserved = 0, with_leaves = 0;
+  for (int g = 0; g < 300; ++g) {
+    // A few boxes near each other; the region is their corners' box (as tight as the rule's may be).
+    const double x0 = rng.uniform(-5.0, 100.0), y0 = rng.uniform(-9.0, 8.0), w = rng.uniform(0.0, 4.0);
+    std::vector<OrientedBox> boxes;
+    double lo_x = 1e300, lo_y = 1e300, hi_x = -1e300, hi_y = -1e300, reach = 0.0;
+    for (int c = 0; c < 6; ++c) {
+      boxes.push_back(test::random_box(rng, {x0, x0 + w, y0, y0 + 1.0, -0.6, 0.6, 0.3, 2.5, 0.3, 1.2}));
+      for (const auto& p : boxes.back().corners()) {
+        lo_x = std::min(lo_x, p.x()), hi_x = std::max(hi_x, p.x());
+        lo_y = std::min(lo_y, p.y()), hi_y = std::max(hi_y, p.y());
+      }
+      reach = std::max(reach, area.inset_clearance(boxes.back()));
+    }
+    reach = reach > 0.0 ? reach * rng.uniform(0.8, 1.2) : rng.uniform(0.1, 2.0);
+    const double pad = 1e-9;
+    const auto near = area.near_boundary(lo_x - pad, lo_y - pad, hi_x + pad, hi_y + pad, reach);
+    with_leaves += near.leaves.empty() ? 0 : 1;
+    // One box elsewhere (outside the region: the whole index serves it).
+    boxes.push_back(test::random_box(rng, {-5, 105, -9, 9, -0.6, 0.6, 0.3, 2.5, 0.3, 1.2}));
+    for (std::size_t c = 0; c < boxes.size(); ++c) {
+      const OrientedBox& b = boxes[c];
+      const double full = area.inset_clearance(b);
+      const double floor = c % 4 == 3 ? reach * rng.uniform(1.0, 1.5) + 1e-3
+                           : full > 0 && c % 2 == 0 ? full * rng.uniform(0.9, 1.1)
+                                                     : reach * rng.uniform(0.0, 1.0);
+      SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor) + " reach " + repr(reach));
+      const double v = area.inset_clearance(b, floor, near);
+      (c < 6 && floor > 0.0 && floor <= reach ? served : unserved)++;
+      if (full < floor) {
+        ++exact;
+        EXPECT_EQ(v, full);
+      } else {
+        ++floored;
+        EXPECT_GE(v, floor);
+      }
+      EXPECT_EQ(std::min(v, floor), std::min(area.inset_clearance(b, floor), floor));
+    }
+  }
+  EXPECT_GT(exact, 400);
+  EXPECT_GT(floored, 250);
+  EXPECT_GT(served, 1000);
+  EXPECT_GT(unserved, 400);
+  EXPECT_GT(with_leaves, 150);
+}
+
 // A large star-shaped polygon (radius 50..80 m around the origin, `n` vertices, a random radius each) with a
 // square hole: fine, spiky boundaries of the kind the issue-17 indexes are for.
 std::vector<PolygonWithHoles2> random_star(test::Rng& rng, int n) {

@@ -32,6 +32,21 @@ class DrivableArea {
   /// than -floor are the only ones whose excursion is searched in full.
   double inset_clearance(const OrientedBox& box,
                          double floor = std::numeric_limits<double>::infinity()) const;
+
+  /// The boundary near an axis-aligned region, for many queries of boxes inside it with floors up to a reach
+  /// (e.g. the footprints of one rollout after the first): the index leaves that can hold a segment within
+  /// the reach of the region, found once.
+  struct NearBoundary {
+    double lo_x = 0.0, lo_y = 0.0, hi_x = -1.0, hi_y = -1.0;  ///< the region (empty: serves no query)
+    double reach_m = -1.0;  ///< floors in (0, reach_m] are served
+    double slack_m = 0.0;   ///< the largest pruning slack the leaves were collected with
+    std::vector<int> leaves;
+  };
+  NearBoundary near_boundary(double lo_x, double lo_y, double hi_x, double hi_y, double reach_m) const;
+  /// inset_clearance(box, floor) with the boundary search over `near`'s leaves only, where that gives the
+  /// same result (floor in (0, near.reach_m], the box inside near's region): the same double when the
+  /// clearance is below `floor`, otherwise some value >= floor, as above. Other queries search the whole index.
+  double inset_clearance(const OrientedBox& box, double floor, const NearBoundary& near) const;
   /// The union's rings (outer CCW, holes CW), e.g. for rendering.
   const std::vector<PolygonWithHoles2>& polygons() const;
 
