@@ -238,6 +238,18 @@ TEST(DrivableProperty, SlightExcursionsOverAFinelySampledEdgeMatchTheFullSampleS
 }
 
 // Property: with a floor, the clearance is exact below it and at least the floor otherwise.
+
+// A floored query: the exact clearance where it is below the floor, else some value at or above the floor.
+void expect_floored(double v, double full, double floor, int& exact, int& floored) {
+  if (full < floor) {
+    ++exact;
+    EXPECT_EQ(v, full);
+  } else {
+    ++floored;
+    EXPECT_GE(v, floor);
+  }
+}
+
 TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
   const std::vector<PolygonWithHoles2> polys = corridor_with_island(60);
   const DrivableArea area(polys);
@@ -248,14 +260,7 @@ TEST(DrivableProperty, FloorKeepsEveryClearanceBelowItExact) {
     const double full = area.inset_clearance(b);
     const double floor = rng.uniform(-12.0, 1.0);
     SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor));
-    const double v = area.inset_clearance(b, floor);
-    if (full < floor) {
-      ++exact;
-      EXPECT_EQ(v, full);
-    } else {
-      ++floored;
-      EXPECT_GE(v, floor);
-    }
+    expect_floored(area.inset_clearance(b, floor), full, floor, exact, floored);
   }
   EXPECT_GT(exact, 80);
   EXPECT_GT(floored, 80);
@@ -326,13 +331,7 @@ TEST(DrivableProperty, NearBoundaryKeepsTheClearanceBelowTheFloorBitForBit) {
       SCOPED_TRACE("box " + repr(b) + " floor " + repr(floor) + " reach " + repr(reach));
       const double v = area.inset_clearance(b, floor, near);
       (c < 6 && floor > 0.0 && floor <= reach ? served : unserved)++;
-      if (full < floor) {
-        ++exact;
-        EXPECT_EQ(v, full);
-      } else {
-        ++floored;
-        EXPECT_GE(v, floor);
-      }
+      expect_floored(v, full, floor, exact, floored);
       EXPECT_EQ(std::min(v, floor), std::min(area.inset_clearance(b, floor), floor));
     }
   }
