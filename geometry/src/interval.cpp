@@ -43,23 +43,24 @@ double rect_hull_distance(const std::array<Eigen::Vector2d, 8>& pts, double hl, 
   }
   return d;
 }
-}  // namespace
 
-namespace {
+/// The corners of `box` in the frame of `frame` (its centre and axes).
+std::array<Eigen::Vector2d, 4> corners_in(const BoxFrame& box, const BoxFrame& frame) {
+  std::array<Eigen::Vector2d, 4> out;
+  const auto c = box.corners();
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::Vector2d w = c[i] - frame.center;
+    out[i] = Eigen::Vector2d(frame.ax.dot(w), frame.ay.dot(w));
+  }
+  return out;
+}
+
 /// The relative state of the two footprints (frames at the same f).
 void fill_relative(const BoxFrame& fe, const BoxFrame& fa, RelativeState& rel) {
-  const auto c = fe.corners();
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d w = c[i] - fa.center;
-    rel.ego_corners[i] = Eigen::Vector2d(fa.ax.dot(w), fa.ay.dot(w));
-  }
+  rel.ego_corners = corners_in(fe, fa);
   rel.agent_hl = fa.hl;
   rel.agent_hw = fa.hw;
-  const auto ca = fa.corners();
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d w = ca[i] - fe.center;
-    rel.agent_corners[i] = Eigen::Vector2d(fe.ax.dot(w), fe.ay.dot(w));
-  }
+  rel.agent_corners = corners_in(fa, fe);
   rel.ego_hl = fe.hl;
   rel.ego_hw = fe.hw;
   rel.center_distance = (fe.center - fa.center).norm();

@@ -186,10 +186,7 @@ std::vector<Eigen::Vector2d> clip_to_convex(const std::vector<Eigen::Vector2d>& 
 
 Aabb aabb_of(const std::vector<Aabb>& boxes) {
   Aabb a;
-  for (const Aabb& b : boxes) {
-    a.expand(b.min);
-    a.expand(b.max);
-  }
+  for (const Aabb& b : boxes) a.expand(b);
   return a;
 }
 
@@ -197,11 +194,7 @@ std::vector<Aabb> window_aabbs(const std::vector<OrientedBox>& boxes, std::size_
   std::vector<Aabb> out;
   for (std::size_t k0 = 0; k0 + 1 < boxes.size(); k0 += per_window) {
     Aabb a;
-    for (std::size_t k = k0; k <= std::min(k0 + per_window, boxes.size() - 1); ++k) {
-      const Aabb b = aabb_of(boxes[k]);
-      a.expand(b.min);
-      a.expand(b.max);
-    }
+    for (std::size_t k = k0; k <= std::min(k0 + per_window, boxes.size() - 1); ++k) a.expand(aabb_of(boxes[k]));
     out.push_back(a);
   }
   return out;
@@ -297,8 +290,7 @@ void SceneContext::build_lane_grid() {
   g = LaneGrid{};
   for (const auto& l : lanes_) {
     if (!(l.box.min.x() <= l.box.max.x() && l.box.min.y() <= l.box.max.y())) continue;  // contains() never holds
-    g.box.expand(l.box.min);
-    g.box.expand(l.box.max);
+    g.box.expand(l.box);
   }
   if (lanes_.size() < 4 || !(g.box.min.x() <= g.box.max.x()) || !g.box.min.allFinite() || !g.box.max.allFinite())
     return;  // few lanes or no finite extent: lanes_at scans every lane
@@ -590,24 +582,24 @@ void SceneContext::build_crosswalk_zones(const cf::scene::Scene& scene, const Th
   }
 }
 
+namespace {
+/// The bounding box of a dense track's boxes over [t_from_us, t_to_us] (t_from_us >= 0): the union of the sample
+/// windows (`windows`, window_aabbs of the track with per_window = sample / substep) that meet the interval, and
+/// past the track's last state that state's box swept at its velocity (box_on_track's constant-velocity
+/// continuation). Contains box_on_track(track, t) for every t in the interval that is a multiple of substep_us.
 Aabb track_span(const BoxTrack& track, const std::vector<Aabb>& windows, std::int64_t t_from_us, std::int64_t t_to_us,
                 std::int64_t sample_us, std::int64_t substep_us) {
   Aabb a;
   const std::int64_t t_last_us = static_cast<std::int64_t>(track.boxes.size() - 1) * substep_us;
   for (std::size_t w = static_cast<std::size_t>(t_from_us / sample_us);
-       w < windows.size() && static_cast<std::int64_t>(w) * sample_us <= t_to_us; ++w) {
-    a.expand(windows[w].min);
-    a.expand(windows[w].max);
-  }
-  if (t_to_us > t_last_us || windows.empty()) {
-    for (const std::int64_t t : {std::max(t_from_us, t_last_us), t_to_us}) {
-      const Aabb b = aabb_of(cf::geometry::box_on_track(track, t, substep_us));
-      a.expand(b.min);
-      a.expand(b.max);
-    }
-  }
+       w < windows.size() && static_cast<std::int64_t>(w) * sample_us <= t_to_us; ++w)
+    a.expand(windows[w]);
+  if (t_to_us > t_last_us || windows.empty())
+    for (const std::int64_t t : {std::max(t_from_us, t_last_us), t_to_us})
+      a.expand(aabb_of(cf::geometry::box_on_track(track, t, substep_us)));
   return a;
 }
+}  // namespace
 
 void SceneContext::build_sample_rows(const Thresholds& t) {
   std::size_t n = 0;

@@ -231,8 +231,7 @@ void logged_track_ttc(const CheckContext& ctx, LazyOwnLanes& own, TtcMinimum& m)
     OrientedBox e_end = e;
     e_end.center += ve * reach_s;
     Aabb ego_span = aabb_of(e);
-    ego_span.expand(aabb_of(e_end).min);
-    ego_span.expand(aabb_of(e_end).max);
+    ego_span.expand(aabb_of(e_end));
     // 1e-5 m: far above the rounding of the boxes' corners, so a skipped agent cannot touch the ego.
     ego_span.min -= Eigen::Vector2d::Constant(1e-5);
     ego_span.max += Eigen::Vector2d::Constant(1e-5);

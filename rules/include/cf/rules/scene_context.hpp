@@ -25,6 +25,11 @@ struct Aabb {
   Eigen::Vector2d min{1e300, 1e300};
   Eigen::Vector2d max{-1e300, -1e300};
   void expand(const Eigen::Vector2d& p) { min = min.cwiseMin(p); max = max.cwiseMax(p); }
+  /// Grows to hold `o` too (the union of the two boxes).
+  void expand(const Aabb& o) {
+    expand(o.min);
+    expand(o.max);
+  }
   bool contains(const Eigen::Vector2d& p) const {
     return p.x() >= min.x() && p.x() <= max.x() && p.y() >= min.y() && p.y() <= max.y();
   }
@@ -94,19 +99,11 @@ struct AgentGeo {
 /// The agents at one sample time t (safety.ttc's table): per agents() entry, the box centre, the velocity and the
 /// bounding radius hypot(half length, half width), one array per quantity so that the rule's broad phase over
 /// all agents reads them in order; and the bounding box of the agent's logged boxes over the TTC projection
-/// [t, t + ttc.projection_horizon_s] (track_span).
+/// [t, t + ttc.projection_horizon_s], past the track's end swept at constant velocity.
 struct AgentSampleRow {
   std::vector<double> cx, cy, vx, vy, radius;
   std::vector<double> span_min_x, span_min_y, span_max_x, span_max_y;
 };
-
-/// The bounding box of a dense track's boxes over [t_from_us, t_to_us] (t_from_us >= 0): the union of the
-/// sample windows (`windows`, window_aabbs of the track with per_window = sample / substep) that meet the
-/// interval, and past the track's last state that state's box swept at its velocity (box_on_track's
-/// constant-velocity continuation). Contains box_on_track(track, t) for every t in the interval that is a
-/// multiple of substep_us.
-Aabb track_span(const cf::geometry::BoxTrack& track, const std::vector<Aabb>& windows, std::int64_t t_from_us,
-                std::int64_t t_to_us, std::int64_t sample_us, std::int64_t substep_us);
 
 /// Precomputed per-scene geometry. Build with `SceneContext::build`; the scene must outlive nothing here
 /// (all data is copied), but the context is only meaningful for the scene and thresholds it was built from.
