@@ -5,11 +5,8 @@
 #include <CGAL/intersections.h>
 
 #include <algorithm>
-#include <list>
 #include <map>
 #include <memory>
-#include <mutex>
-#include <unordered_map>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -18,7 +15,7 @@
 #include <string>
 #include <tuple>
 
-#include "cf/base/polygon_hash.hpp"
+#include "cf/base/polygon_cache.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/tolerance.hpp"
 #include "cf/geometry/polygon.hpp"
@@ -238,86 +235,13 @@ constexpr double kGroupTile_m = 128.0;
 
 /// Exact unions of welded polygon groups, shared by every scene and thread. A key is the group's welded polygons
 /// (compared vertex for vertex on a hash match), so a hit is the union of exactly these polygons. Bounded: at most
-/// kMaxVertices input vertices in all (about 150 bytes of exact objects each); the least recently used go first.
-class GroupCache {
- public:
-  static constexpr std::size_t kMaxVertices = 400'000;
-
-  std::shared_ptr<const std::vector<EPolygon>> get(const std::vector<PolygonWithHoles2>& group) {
-    std::uint64_t h = kFnvOffset;
-    std::size_t n = 0;
-    for (const auto& p : group) {
-      h = (hash_polygon(p, h) ^ 0x51afd7ed558ccd1bull) * 1099511628211ull;
-      n += p.outer.vertices.size();
-      for (const auto& r : p.holes) n += r.vertices.size();
-    }
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      if (auto it = find(h, group); it != lru_.end()) {
-        lru_.splice(lru_.begin(), lru_, it);
-        ++stats_.hits;
-        return it->pieces;
-      }
-      ++stats_.misses;
-    }
-    std::vector<EPolygon> exact;
-    for (const auto& pw : group) add_exact(pw, exact);
-    auto pieces = std::make_shared<const std::vector<EPolygon>>(exact_union(exact));
-    if (n > kMaxVertices) return pieces;
-    std::lock_guard<std::mutex> lk(mu_);
-    if (auto it = find(h, group); it != lru_.end()) return it->pieces;  // another thread built it meanwhile
-    while (!lru_.empty() && vertices_ + n > kMaxVertices) {
-      vertices_ -= lru_.back().vertices;
-      auto range = by_hash_.equal_range(lru_.back().hash);
-      for (auto it = range.first; it != range.second; ++it)
-        if (it->second == std::prev(lru_.end())) {
-          by_hash_.erase(it);
-          break;
-        }
-      lru_.pop_back();
-    }
-    lru_.push_front(Entry{h, group, pieces, n});
-    by_hash_.emplace(h, lru_.begin());
-    vertices_ += n;
-    return pieces;
-  }
-
-  GroupCacheStats stats() {
-    std::lock_guard<std::mutex> lk(mu_);
-    return stats_;
-  }
-
- private:
-  struct Entry {
-    std::uint64_t hash = 0;
-    std::vector<PolygonWithHoles2> key;
-    std::shared_ptr<const std::vector<EPolygon>> pieces;
-    std::size_t vertices = 0;
-  };
-  static bool same(const std::vector<PolygonWithHoles2>& a, const std::vector<PolygonWithHoles2>& b) {
-    if (a.size() != b.size()) return false;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      if (a[i].outer.vertices != b[i].outer.vertices || a[i].holes.size() != b[i].holes.size()) return false;
-      for (std::size_t k = 0; k < a[i].holes.size(); ++k)
-        if (a[i].holes[k].vertices != b[i].holes[k].vertices) return false;
-    }
-    return true;
-  }
-  std::list<Entry>::iterator find(std::uint64_t h, const std::vector<PolygonWithHoles2>& group) {
-    auto range = by_hash_.equal_range(h);
-    for (auto it = range.first; it != range.second; ++it)
-      if (same(it->second->key, group)) return it->second;
-    return lru_.end();
-  }
-  std::mutex mu_;
-  std::list<Entry> lru_;  // most recently used first
-  std::unordered_multimap<std::uint64_t, std::list<Entry>::iterator> by_hash_;
-  std::size_t vertices_ = 0;
-  GroupCacheStats stats_;
-};
+/// kGroupCacheVertices input vertices in all (about 150 bytes of exact objects each); the least recently used go
+/// first.
+constexpr std::size_t kGroupCacheVertices = 400'000;
+using GroupCache = cf::PolygonCache<std::vector<EPolygon>>;
 
 GroupCache& group_cache() {
-  static GroupCache cache;
+  static GroupCache cache(std::numeric_limits<std::size_t>::max(), kGroupCacheVertices);
   return cache;
 }
 
@@ -340,7 +264,11 @@ void group_union_pieces(const std::vector<PolygonWithHoles2>& welded, std::vecto
     }
     group.clear();
     for (std::size_t i : members) group.push_back(welded[i]);
-    const auto merged = cache.get(group);
+    const auto merged = cache.get(group, [&] {
+      std::vector<EPolygon> exact;
+      for (const auto& pw : group) add_exact(pw, exact);
+      return std::make_shared<const std::vector<EPolygon>>(exact_union(exact));
+    });
     pieces.insert(pieces.end(), merged->begin(), merged->end());
   }
 }
@@ -369,7 +297,10 @@ std::vector<PolygonWithHoles2> canonical_output(const std::vector<EPolygon>& out
 
 }  // namespace
 
-GroupCacheStats group_cache_stats() { return group_cache().stats(); }
+GroupCacheStats group_cache_stats() {
+  const auto s = group_cache().stats();
+  return {s.hits, s.misses};
+}
 
 std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons, UnionPath path) {
   const std::vector<PolygonWithHoles2> welded = welded_input(polygons);

@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <mutex>
 #include <stdexcept>
 
-#include "cf/base/polygon_hash.hpp"
+#include "cf/base/polygon_cache.hpp"
 #include "cf/geometry/buckets.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/polygon.hpp"
@@ -20,89 +18,17 @@ namespace cf::rules {
 
 namespace {
 
-bool same_ring(const cf::Polygon2& a, const cf::Polygon2& b) { return a.vertices == b.vertices; }
-
-bool same_polygons(const std::vector<cf::PolygonWithHoles2>& a, const std::vector<cf::PolygonWithHoles2>& b) {
-  if (a.size() != b.size()) return false;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!same_ring(a[i].outer, b[i].outer) || a[i].holes.size() != b[i].holes.size()) return false;
-    for (std::size_t h = 0; h < a[i].holes.size(); ++h)
-      if (!same_ring(a[i].holes[h], b[i].holes[h])) return false;
-  }
-  return true;
-}
-
-std::uint64_t polygons_hash(const std::vector<cf::PolygonWithHoles2>& polygons) {
-  std::uint64_t h = cf::kFnvOffset;
-  for (const auto& p : polygons) h = (cf::hash_polygon(p, h) ^ 0x51afd7ed558ccd1bull) * 1099511628211ull;  // polygon separator
-  return h;
-}
-
-std::size_t vertex_count(const std::vector<cf::PolygonWithHoles2>& polygons) {
-  std::size_t n = 0;
-  for (const auto& p : polygons) {
-    n += p.outer.vertices.size();
-    for (const auto& r : p.holes) n += r.vertices.size();
-  }
-  return n;
-}
-
 /// Drivable areas by their polygons, shared by every scene and thread (scenes cut from one map, consecutive
 /// frames of a log and repeated crops give equal polygons): DrivableArea is immutable after construction and a
-/// pure function of its input, so reuse cannot change a result. Bounded: at most kMaxEntries areas built from
-/// at most kMaxVertices input vertices in all; the least recently used go first. A key is the polygons
-/// themselves (compared vertex for vertex on a hash match), never only their hash.
-class DrivableCache {
- public:
-  static constexpr std::size_t kMaxEntries = 32;
-  static constexpr std::size_t kMaxVertices = 4'000'000;
-
-  std::shared_ptr<const cf::geometry::DrivableArea> get(const std::vector<cf::PolygonWithHoles2>& polygons) {
-    const std::uint64_t h = polygons_hash(polygons);
-    {
-      std::lock_guard<std::mutex> lk(mu_);
-      for (auto& e : entries_)
-        if (e.hash == h && same_polygons(e.key, polygons)) {
-          e.last_use = ++clock_;
-          return e.area;
-        }
-    }
-    // Built outside the lock (a construction that throws leaves the cache as it was).
-    auto area = std::make_shared<const cf::geometry::DrivableArea>(polygons);
-    const std::size_t n = vertex_count(polygons);
-    if (n > kMaxVertices) return area;
-    std::lock_guard<std::mutex> lk(mu_);
-    for (auto& e : entries_)
-      if (e.hash == h && same_polygons(e.key, polygons)) return e.area;  // another thread built it meanwhile
-    while (!entries_.empty() && (entries_.size() >= kMaxEntries || vertices_ + n > kMaxVertices)) {
-      auto lru = std::min_element(entries_.begin(), entries_.end(),
-                                  [](const Entry& a, const Entry& b) { return a.last_use < b.last_use; });
-      vertices_ -= lru->vertices;
-      entries_.erase(lru);
-    }
-    entries_.push_back(Entry{h, polygons, area, n, ++clock_});
-    vertices_ += n;
-    return area;
-  }
-
- private:
-  struct Entry {
-    std::uint64_t hash = 0;
-    std::vector<cf::PolygonWithHoles2> key;
-    std::shared_ptr<const cf::geometry::DrivableArea> area;
-    std::size_t vertices = 0;
-    std::uint64_t last_use = 0;
-  };
-  std::mutex mu_;
-  std::vector<Entry> entries_;
-  std::size_t vertices_ = 0;
-  std::uint64_t clock_ = 0;
-};
+/// pure function of its input, so reuse cannot change a result. Bounded: at most 32 areas built from at most
+/// 4 million input vertices in all.
+constexpr std::size_t kDrivableCacheEntries = 32;
+constexpr std::size_t kDrivableCacheVertices = 4'000'000;
 
 /// The drivable area of `polygons`, from the process-wide cache.
 std::shared_ptr<const cf::geometry::DrivableArea> shared_drivable(const std::vector<cf::PolygonWithHoles2>& polygons) {
-  static DrivableCache cache;
-  return cache.get(polygons);
+  static cf::PolygonCache<cf::geometry::DrivableArea> cache(kDrivableCacheEntries, kDrivableCacheVertices);
+  return cache.get(polygons, [&] { return std::make_shared<const cf::geometry::DrivableArea>(polygons); });
 }
 
 }  // namespace
