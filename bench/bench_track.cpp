@@ -53,7 +53,7 @@ void BM_RuleAlone(benchmark::State& state) {
   const auto rollout = engine.rollout(scene, traj);
   const cf::rules::CandidateIntent intent;
   const cf::rules::CheckContext ctx{scene, geo, rollout, traj, intent, th};
-  const auto rule = registry.rules().front();  // rules() returns a copy
+  const auto rule = registry.rules().front();  // a copy of the pointer (the registry is a local)
   for (auto _ : state) benchmark::DoNotOptimize(rule->check(ctx));
   state.SetLabel(name + ", " + candidate_name(state.range(1)));
   state.SetItemsProcessed(state.iterations());

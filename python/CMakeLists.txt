@@ -13,12 +13,20 @@ find_package(Python3 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 REQUIRED CONFIG)
 
 # The libraries linked into the extension must be position independent (a shared object); only these
-# targets change, executables keep their flags.
+# targets change, executables keep their flags. Position-independent code makes every call to a function with
+# default visibility interposable: the compiler may not inline it and the shared object calls it through its PLT,
+# which cost the extension's checks about 4 % against the same code in an executable (docs/performance.md, "Sixth
+# pass"). So the libraries' symbols are hidden (the extension exports only PyInit__cfgen) and not interposable.
+# GCC 12 then inlines more of libstdc++'s string concatenation and warns -Wrestrict on it (a false positive of
+# GCC 12's, its bug 105651), so that warning is off for these targets.
+set(CF_PIC_FLAGS -fno-semantic-interposition $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 foreach(lib cf_base cf_scene cf_track cf_geometry cf_rules cf_io cf_core)
   if(TARGET ${lib})
     get_target_property(type ${lib} TYPE)
     if(NOT type STREQUAL "INTERFACE_LIBRARY")
-      set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+      set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+                                              VISIBILITY_INLINES_HIDDEN ON)
+      target_compile_options(${lib} PRIVATE ${CF_PIC_FLAGS})
     endif()
   endif()
 endforeach()
@@ -34,7 +42,9 @@ add_library(cf::python_core ALIAS cf_python_core)
 target_include_directories(cf_python_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(cf_python_core PUBLIC cf::core cf::rules cf::io cf::scene Threads::Threads)
 target_compile_definitions(cf_python_core PUBLIC CF_VERSION="${CF_VERSION}")
-set_target_properties(cf_python_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set_target_properties(cf_python_core PROPERTIES POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden
+                                                VISIBILITY_INLINES_HIDDEN ON)
+target_compile_options(cf_python_core PRIVATE ${CF_PIC_FLAGS})
 cf_set_warnings(cf_python_core)
 
 set(CF_PYTHON_DIR "${CMAKE_BINARY_DIR}/python")

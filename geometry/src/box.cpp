@@ -8,21 +8,6 @@
 
 namespace cf::geometry {
 
-Eigen::Vector2d OrientedBox::axis_x() const {
-  const auto [c, s] = cos_sin(yaw_rad);
-  return {c, s};
-}
-Eigen::Vector2d OrientedBox::axis_y() const {
-  const auto [c, s] = cos_sin(yaw_rad);
-  return {-s, c};
-}
-
-std::array<Eigen::Vector2d, 4> OrientedBox::corners() const {
-  const Eigen::Vector2d ex = axis_x() * half_length_m;
-  const Eigen::Vector2d ey = axis_y() * half_width_m;
-  return {center + ex + ey, center - ex + ey, center - ex - ey, center + ex - ey};
-}
-
 OrientedBox footprint_box(const Pose2& ref_pose, double length_m, double width_m, double ref_to_center_m) {
   OrientedBox b;
   b.yaw_rad = wrap_angle(ref_pose.yaw_rad);

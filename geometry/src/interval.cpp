@@ -297,9 +297,10 @@ bool interval_search(const IntervalPair& p, double d0, double d1, double accurac
     return best < stop_below;
   Node stack[64];
   int top = 0;
-  stack[top] = {0.0, d0, 1.0, d1, {}, {}};
-  p.relative_at(0.0, stack[top].r0);  // d0, d1 are the caller's
-  p.relative_at(1.0, stack[top].r1);
+  Node& root = stack[top];
+  root.f0 = 0.0, root.d0 = d0, root.f1 = 1.0, root.d1 = d1;
+  p.relative_at(0.0, root.r0);  // every field; d0, d1 are the caller's
+  p.relative_at(1.0, root.r1);
   ++top;
   constexpr double kMinWidth = 1e-9;  // of the interval: far below any time resolution (0.1 ns per 0.1 s)
   while (top > 0) {

@@ -12,7 +12,7 @@ namespace cf::geometry {
 Rollout rollout_footprint(const std::vector<std::int64_t>& t_us, const std::vector<Pose2>& ref_poses,
                           const std::vector<double>& speed_mps, double length_m, double width_m,
                           double ref_to_center_m, const RolloutOptions& opt) {
-  const std::string fn = "rollout_footprint: ";
+  static const std::string fn = "rollout_footprint: ";  // once: the prefix is longer than the short-string buffer
   if (t_us.empty()) throw GeometryError(fn + "empty trajectory");
   if (ref_poses.size() != t_us.size() || speed_mps.size() != t_us.size())
     throw GeometryError(fn + "misaligned arrays (t_us " + std::to_string(t_us.size()) + ", poses " +

@@ -40,7 +40,9 @@ std::optional<double> time_to_collision_along(const OrientedBox& ego, const Eige
   const auto kmax = static_cast<long long>(std::floor(horizon_s / step_s + 1e-9));
   const auto step_us = static_cast<std::int64_t>(std::llround(step_s * 1e6));
   detail::BoxFrame e(ego);
-  const double re = std::hypot(ego.half_length_m, ego.half_width_m);
+  // Circumradii as sqrt(hl^2 + hw^2): within an ulp of hypot (which costs several times as much per step), far
+  // inside the disc test's 1e-5 m margin, so no pair is decided differently.
+  const double re = std::sqrt(ego.half_length_m * ego.half_length_m + ego.half_width_m * ego.half_width_m);
   for (long long j = 0; j <= kmax; ++j) {
     const double t = static_cast<double>(j) * step_s;
     if (!(t < below_s)) break;
@@ -48,7 +50,7 @@ std::optional<double> time_to_collision_along(const OrientedBox& ego, const Eige
     e.center = ego.center + ego_velocity_mps * t;
     // Bounding discs first: boxes whose centres are farther apart than the sum of their circumradii (with a
     // margin far above rounding) are separated by more than the tolerance.
-    const double reach = re + std::hypot(b.half_length_m, b.half_width_m) + 1e-5;
+    const double reach = re + std::sqrt(b.half_length_m * b.half_length_m + b.half_width_m * b.half_width_m) + 1e-5;
     if ((b.center - e.center).squaredNorm() > reach * reach) continue;
     if (detail::overlaps_within(e, detail::BoxFrame(b), tol)) return t;
   }

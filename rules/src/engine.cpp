@@ -107,6 +107,7 @@ CheckReport RuleEngine::check_with(const SceneContext& geo, const cf::scene::Sce
   const CheckContext ctx{scene, geo, ro_ego, ego_ref_trajectory, intent, thresholds_, &lanes, &overlay, tracking};
   CheckReport report;
   report.executable = true;
+  report.results.reserve(registry_.size());
   for (const auto& rule : registry_.rules()) {
     RuleResult r;
     try {

@@ -2,6 +2,7 @@
 
 #include "cf/rules/registry.hpp"
 
+#include <iterator>
 #include <stdexcept>
 
 namespace cf::rules {
@@ -11,16 +12,11 @@ void Registry::add(std::shared_ptr<const Rule> rule) {
   std::string name(rule->name());
   if (name.empty()) throw std::invalid_argument("Registry::add: rule with an empty name");
   if (rules_.count(name) != 0) throw std::invalid_argument("Registry::add: duplicate rule '" + name + "'");
-  rules_.emplace(std::move(name), std::move(rule));
+  const auto it = rules_.emplace(std::move(name), std::move(rule)).first;
+  ordered_.insert(ordered_.begin() + std::distance(rules_.begin(), it), it->second);
 }
 
 bool Registry::contains(std::string_view name) const { return rules_.find(name) != rules_.end(); }
-
-std::vector<std::shared_ptr<const Rule>> Registry::rules() const {
-  std::vector<std::shared_ptr<const Rule>> out;
-  for (const auto& [name, rule] : rules_) out.push_back(rule);
-  return out;
-}
 
 std::vector<std::string> Registry::names() const {
   std::vector<std::string> out;

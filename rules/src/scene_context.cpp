@@ -53,16 +53,6 @@ Aabb aabb_of(const std::vector<Eigen::Vector2d>& pts) {
   return a;
 }
 
-Aabb aabb_of(const OrientedBox& box) {
-  const auto [cy, sy] = cf::geometry::cos_sin(box.yaw_rad);
-  const double c = std::abs(cy), s = std::abs(sy);
-  const Eigen::Vector2d ext(c * box.half_length_m + s * box.half_width_m, s * box.half_length_m + c * box.half_width_m);
-  Aabb a;
-  a.min = box.center - ext;
-  a.max = box.center + ext;
-  return a;
-}
-
 namespace {
 /// Whether the ring edge (a, b) flips the crossing-number parity of q (the +x ray from q crosses it).
 bool edge_toggles(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {

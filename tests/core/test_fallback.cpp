@@ -121,7 +121,9 @@ TEST(FallbackSearch, EveryOptionKeepsTheRouteLaneAndNeverAccelerates) {
     EXPECT_EQ(options.front().option, FallbackOption::kNearestSafeStop) << name;
     for (std::size_t i = 0; i < options.size(); ++i) {
       expect_monotone_stop_profile(options[i], std::string(name) + "/" + to_string(options[i].option));
-      if (i) EXPECT_LT(static_cast<int>(options[i - 1].option), static_cast<int>(options[i].option)) << name;
+      if (i) {
+        EXPECT_LT(static_cast<int>(options[i - 1].option), static_cast<int>(options[i].option)) << name;
+      }
     }
   }
 }

@@ -200,7 +200,9 @@ TEST(Planner, BypassPassesTheObstacleWithClearance) {
   // When the ego overlaps the obstacle longitudinally, its right side clears the obstacle's left edge.
   for (std::size_t i = 0; i < c.trajectory.size(); ++i) {
     const auto& p = c.trajectory.pose[i].position;
-    if (p.x() + 2.4 >= 29.0 && p.x() - 2.4 <= 31.0) EXPECT_GE(p.y() - 1.0, 1.0 + 0.5) << i;
+    if (p.x() + 2.4 >= 29.0 && p.x() - 2.4 <= 31.0) {
+      EXPECT_GE(p.y() - 1.0, 1.0 + 0.5) << i;
+    }
   }
 }
 

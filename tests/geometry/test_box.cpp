@@ -5,8 +5,14 @@
 #include <fcl/narrowphase/distance.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
+#include <random>
+#include <thread>
+#include <vector>
 
 #include "property.hpp"
 
@@ -46,6 +52,51 @@ OrientedBox rigid(const OrientedBox& b, double rot_rad, const Eigen::Vector2d& t
   r.center = R * b.center + t;
   r.yaw_rad = wrap_angle(b.yaw_rad + rot_rad);
   return r;
+}
+
+// cos_sin's memo returns exactly std::cos / std::sin: on random yaws, repeated ones (hits), yaws whose keys share
+// a table slot (evictions), +0 / -0 and the zeroed table's reserved NaN (which must not read a zero entry as
+// (0, 0)), from two threads at once (each has its own table).
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+::testing::AssertionResult memo_matches(double a) {
+  const auto [c, s] = cos_sin(a);
+  if ((same_bits(c, std::cos(a)) && same_bits(s, std::sin(a))) || (std::isnan(a) && std::isnan(c) && std::isnan(s)))
+    return ::testing::AssertionSuccess();
+  return ::testing::AssertionFailure() << "yaw " << repr(a) << ": (" << repr(c) << ", " << repr(s) << ")";
+}
+
+void check_memo_on(std::uint32_t seed, int& failures) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> yaw(-4.0, 4.0);
+  std::vector<double> seen;
+  for (int i = 0; i < 20000; ++i) {
+    const double a = (i % 3 == 0 && !seen.empty()) ? seen[rng() % seen.size()] : yaw(rng);
+    seen.push_back(a);
+    if (!memo_matches(a)) ++failures;
+  }
+}
+
+TEST(CosSinMemo, EqualsStdCosSinBitForBitAcrossHitsEvictionsAndThreads) {
+  const double reserved = std::bit_cast<double>(std::uint64_t{0x7FF8'0000'0000'0D1Bull});
+  ASSERT_TRUE(std::isnan(reserved));
+  // Before any other lookup in this thread's table too: a fresh thread.
+  std::thread([&] {
+    EXPECT_TRUE(memo_matches(reserved));
+    EXPECT_TRUE(memo_matches(0.0));
+    EXPECT_TRUE(memo_matches(-0.0));
+  }).join();
+  EXPECT_TRUE(memo_matches(reserved));
+  EXPECT_TRUE(memo_matches(std::numeric_limits<double>::quiet_NaN()));
+  EXPECT_TRUE(memo_matches(0.0));
+  EXPECT_TRUE(memo_matches(-0.0));
+  EXPECT_TRUE(memo_matches(std::numbers::pi));
+  int f0 = 0, f1 = 0;
+  std::thread t([&] { check_memo_on(7, f1); });
+  check_memo_on(3, f0);
+  t.join();
+  EXPECT_EQ(f0, 0);
+  EXPECT_EQ(f1, 0);
 }
 
 TEST(Box, CornersAreCounterClockwiseFromFrontLeft) {

@@ -86,6 +86,7 @@ std::vector<double> interval_speed_scales(const cf::scene::Trajectory& tr, const
 /// stays continuous across samples.
 double scaled_speed(const cf::scene::Trajectory& tr, const std::vector<std::size_t>& idx,
                     const std::vector<double>& k, std::size_t n) {
+  if (k.empty()) return tr.speed_mps[idx[n]];  // one sample, no interval (track() rejects that before)
   const double before = n > 0 ? k[n - 1] : k[n], after = n < k.size() ? k[n] : k[n - 1];
   return tr.speed_mps[idx[n]] * 0.5 * (before + after);
 }

@@ -17,19 +17,21 @@ namespace cf::geometry {
 /// axes only pay for the trigonometry once.
 inline std::pair<double, double> cos_sin(double a) {
   struct Entry {
-    std::uint64_t key;
+    std::uint64_t key;  // the bits of the yaw XOR kKey
     double c, s;
   };
-  // Every entry starts as yaw +0.0 -> (1, 0), which is exactly (cos(0), sin(0)): no "empty" marker needed.
+  // The table starts zeroed (constant-initialised: no guard, no constructor, so that in the Python extension,
+  // a shared object, an access costs one __tls_get_addr that the compiler can share between the lookups of one
+  // function). A zero entry has key 0, the yaw whose bits are kKey: a NaN, which never takes the table.
+  constexpr std::uint64_t kKey = 0x7FF8'0000'0000'0D1Bull;
   struct Table {
     Entry e[256];
-    Table() {
-      for (auto& x : e) x = {0, 1.0, 0.0};
-    }
   };
-  thread_local Table table;
-  const auto key = std::bit_cast<std::uint64_t>(a);
-  Entry& x = table.e[(key * 0x9E3779B97F4A7C15ull) >> 56];
+  static thread_local Table table{};
+  const auto bits = std::bit_cast<std::uint64_t>(a);
+  const std::uint64_t key = bits ^ kKey;
+  if (key == 0) return {std::cos(a), std::sin(a)};
+  Entry& x = table.e[(bits * 0x9E3779B97F4A7C15ull) >> 56];
   if (x.key != key) x = {key, std::cos(a), std::sin(a)};
   return {x.c, x.s};
 }
@@ -49,6 +51,23 @@ struct OrientedBox {
   std::array<Eigen::Vector2d, 4> corners() const;
   double area() const { return 4.0 * half_length_m * half_width_m; }
 };
+
+// Inline: called per box by every rule and query (in the Python extension, inlined lookups of one function share
+// the thread-local table's address).
+inline Eigen::Vector2d OrientedBox::axis_x() const {
+  const auto [c, s] = cos_sin(yaw_rad);
+  return {c, s};
+}
+inline Eigen::Vector2d OrientedBox::axis_y() const {
+  const auto [c, s] = cos_sin(yaw_rad);
+  return {-s, c};
+}
+inline std::array<Eigen::Vector2d, 4> OrientedBox::corners() const {
+  const auto [c, s] = cos_sin(yaw_rad);
+  const Eigen::Vector2d ex = Eigen::Vector2d(c, s) * half_length_m;
+  const Eigen::Vector2d ey = Eigen::Vector2d(-s, c) * half_width_m;
+  return {center + ex + ey, center - ex + ey, center - ex - ey, center + ex - ey};
+}
 
 /// The box of a footprint (length, width) whose reference point is at `ref_pose`, the centre lying
 /// `ref_to_center_m` ahead of the reference point along the heading.

@@ -20,8 +20,8 @@ class Registry {
   void add(std::shared_ptr<const Rule> rule);
   bool contains(std::string_view name) const;
   std::size_t size() const { return rules_.size(); }
-  /// Rules in name order.
-  std::vector<std::shared_ptr<const Rule>> rules() const;
+  /// Rules in name order (kept with the map: the engine walks it once per candidate, without copying).
+  const std::vector<std::shared_ptr<const Rule>>& rules() const { return ordered_; }
   std::vector<std::string> names() const;
   /// The rules matching any of the selectors: a selector is an exact rule name ("traffic.stop_line") or a
   /// prefix ending in '.' ("safety."). A selector matching nothing is an error (Diagnostic with field
@@ -30,6 +30,7 @@ class Registry {
 
  private:
   std::map<std::string, std::shared_ptr<const Rule>, std::less<>> rules_;
+  std::vector<std::shared_ptr<const Rule>> ordered_;  // rules_'s values in name order
 };
 
 // Built-in rules (one file each in rules/src/). The config they are made with is only used for

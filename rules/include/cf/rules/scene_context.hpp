@@ -4,6 +4,7 @@
 // model into cf_geometry's value types.
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -37,7 +38,16 @@ struct Aabb {
   double distance(const Aabb& o) const;
 };
 Aabb aabb_of(const std::vector<Eigen::Vector2d>& pts);
-Aabb aabb_of(const cf::geometry::OrientedBox& box);
+/// The box's bounding box (inline: several hundred calls per candidate).
+inline Aabb aabb_of(const cf::geometry::OrientedBox& box) {
+  const auto [cy, sy] = cf::geometry::cos_sin(box.yaw_rad);
+  const double c = std::abs(cy), s = std::abs(sy);
+  const Eigen::Vector2d ext(c * box.half_length_m + s * box.half_width_m, s * box.half_length_m + c * box.half_width_m);
+  Aabb a;
+  a.min = box.center - ext;
+  a.max = box.center + ext;
+  return a;
+}
 /// The union of boxes (empty for none).
 Aabb aabb_of(const std::vector<Aabb>& boxes);
 /// One bounding box per window of `per_window` dense steps (boxes k0 .. k0 + per_window inclusive).
