@@ -28,6 +28,7 @@ find_package(Threads REQUIRED)
 
 include(cmake/warnings.cmake)
 include(cmake/malloc.cmake)
+include(cmake/fast_once.cmake)
 
 set(CF_VERSION "${PROJECT_VERSION}")
 

@@ -37,10 +37,12 @@ add_test(NAME bench_commonroad_smoke COMMAND bench_commonroad --benchmark_min_ti
 add_executable(bench_scaling bench_scaling.cpp)
 target_link_libraries(bench_scaling PRIVATE cf::core benchmark::benchmark)
 add_test(NAME bench_scaling_smoke COMMAND bench_scaling --benchmark_min_time=0.01)
-# The benchmarks run with cfgen's allocator (cmake/malloc.cmake), so their figures are the shipped binary's.
+# The benchmarks run with cfgen's allocator (cmake/malloc.cmake) and pthread_once (cmake/fast_once.cmake), so their
+# figures are the shipped binary's.
 foreach(b bench_geometry bench_opendrive bench_bench2drive bench_instructions bench_audit bench_rules bench_synth
           bench_generate bench_commonroad bench_scaling)
   if(TARGET ${b})
     cf_use_mimalloc(${b})
+    cf_use_fast_once(${b})
   endif()
 endforeach()

@@ -8,8 +8,8 @@
 //
 // A scene is cf::core::Generator::run with every class forced (31 candidates, the same set at every size):
 // cues, SceneContext (drivable union and index, lane grid, boundary indexes, zones), candidates, rule checks,
-// fallback and JSON. Two variants of each scene alternate (the second's drivable ring starts one vertex later),
-// so the per-thread drivable memo never hides the union and index. After the runs the program prints, per
+// fallback and JSON. Forty variants of each scene take turns (their drivable rings start at different vertices),
+// so the drivable-area cache never hides the union and index. After the runs the program prints, per
 // family, the least-squares slope of log(time) against log(size): the growth exponent.
 #include <benchmark/benchmark.h>
 
@@ -29,23 +29,28 @@ namespace {
 
 using cf::bench::ScalingSize;
 
-/// The scene and its variant with the drivable ring rotated by one vertex (same area, a different key).
-std::pair<cf::scene::Scene, cf::scene::Scene> scene_pair(const ScalingSize& z) {
-  std::pair<cf::scene::Scene, cf::scene::Scene> p{cf::bench::make_scaling_scene(z), cf::bench::make_scaling_scene(z)};
-  auto& v = p.second.map.drivable.front().outer.vertices;
-  std::rotate(v.begin(), v.begin() + 1, v.end());
-  return p;
+/// Variants of the scene whose drivable rings start at vertices 0, 1, ..., kVariants - 1 (the same area, different
+/// keys): more than the entries of SceneContext's drivable-area cache (32, least recently used first out), so cycling
+/// through them misses the cache every time and each scene builds its union and index.
+constexpr std::size_t kVariants = 40;
+std::vector<cf::scene::Scene> scene_variants(const ScalingSize& z) {
+  std::vector<cf::scene::Scene> out(kVariants, cf::bench::make_scaling_scene(z));
+  for (std::size_t k = 0; k < kVariants; ++k) {
+    auto& v = out[k].map.drivable.front().outer.vertices;
+    std::rotate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k % v.size()), v.end());
+  }
+  return out;
 }
 
 void run_scene(benchmark::State& state, const ScalingSize& z) {
-  const auto scenes = scene_pair(z);
+  const auto scenes = scene_variants(z);
   cf::core::GeneratorOptions o;
   o.tool_version = "bench";
   o.all_classes = true;
   const cf::core::Generator gen(o);
   std::size_t i = 0, tuples = 0;
   for (auto _ : state) {
-    const auto st = gen.run(i++ % 2 == 0 ? scenes.first : scenes.second);
+    const auto st = gen.run(scenes[i++ % scenes.size()]);
     tuples += st.tuples.size();
     benchmark::DoNotOptimize(st);
   }

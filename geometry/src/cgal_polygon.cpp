@@ -90,17 +90,20 @@ using EPoint = Epeck::Point_2;
 /// (so the corners of the region only, whatever subdivisions the arrangement kept), the requested orientation,
 /// starting at the lexicographically smallest vertex (among repeated occurrences of it, at the rotation whose
 /// vertex sequence is smallest). All predicates exact: the result is a function of the exact ring's point set.
-std::vector<EPoint> canonical_ring(const CGAL::Polygon_2<Epeck>& ring, bool ccw) {
-  std::vector<EPoint> v(ring.vertices_begin(), ring.vertices_end());
+/// K is Epeck for the union's rings, or Epick for a ring of input doubles (whose predicates are then exact too).
+template <class K>
+std::vector<typename K::Point_2> canonical_ring(const CGAL::Polygon_2<K>& ring, bool ccw) {
+  using Point = typename K::Point_2;
+  std::vector<Point> v(ring.vertices_begin(), ring.vertices_end());
   bool changed = true;
   while (changed && v.size() > 3) {
     changed = false;
-    std::vector<EPoint> kept;
+    std::vector<Point> kept;
     kept.reserve(v.size());
     const std::size_t n = v.size();
     for (std::size_t i = 0; i < n; ++i) {
-      const EPoint& prev = kept.empty() ? v[(i + n - 1) % n] : kept.back();
-      const EPoint& next = v[(i + 1) % n];
+      const Point& prev = kept.empty() ? v[(i + n - 1) % n] : kept.back();
+      const Point& next = v[(i + 1) % n];
       if (CGAL::collinear(prev, v[i], next) && CGAL::collinear_are_strictly_ordered_along_line(prev, v[i], next)) {
         changed = true;
         continue;
@@ -138,8 +141,11 @@ std::vector<EPoint> canonical_ring(const CGAL::Polygon_2<Epeck>& ring, bool ccw)
   CGAL::Orientation turn = CGAL::COLLINEAR;
   if (!repeated) turn = CGAL::orientation(v[(best + v.size() - 1) % v.size()], v[best], v[(best + 1) % v.size()]);
   if (turn == CGAL::COLLINEAR) {  // a pinch or a spike at the smallest vertex
-    Epeck::FT area2 = 0;
-    for (std::size_t i = 0; i < v.size(); ++i) area2 += v[i].x() * v[(i + 1) % v.size()].y() - v[i].y() * v[(i + 1) % v.size()].x();
+    Epeck::FT area2 = 0;  // exact for either kernel (Epick's coordinates are doubles)
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::size_t j = (i + 1) % v.size();
+      area2 += Epeck::FT(v[i].x()) * Epeck::FT(v[j].y()) - Epeck::FT(v[i].y()) * Epeck::FT(v[j].x());
+    }
     turn = CGAL::sign(area2) == CGAL::POSITIVE ? CGAL::LEFT_TURN : CGAL::RIGHT_TURN;
   }
   if ((turn == CGAL::LEFT_TURN) != ccw) {
@@ -154,6 +160,14 @@ Polygon2 rounded_ring(const std::vector<EPoint>& ring) {
   Polygon2 r;
   r.vertices.reserve(ring.size());
   for (const auto& p : ring) r.vertices.emplace_back(correctly_rounded(p.x()), correctly_rounded(p.y()));
+  return r;
+}
+
+/// A ring of input doubles (Epick points hold them exactly) as doubles.
+Polygon2 rounded_ring(const std::vector<Epick::Point_2>& ring) {
+  Polygon2 r;
+  r.vertices.reserve(ring.size());
+  for (const auto& p : ring) r.vertices.emplace_back(p.x(), p.y());
   return r;
 }
 
@@ -304,6 +318,14 @@ GroupCacheStats group_cache_stats() {
 
 std::vector<PolygonWithHoles2> union_polygons(const std::vector<PolygonWithHoles2>& polygons, UnionPath path) {
   const std::vector<PolygonWithHoles2> welded = welded_input(polygons);
+  // One simple ring without holes is its own union (a disk: one outer ring, no hole, the same points), so its
+  // canonical form is the union's without the arrangement sweep, which at 100,000 vertices was 80 % of a drivable
+  // area's construction and grew faster than n log n (lazy exact nodes per vertex out of cache).
+  if (path == UnionPath::kGrouped && welded.size() == 1 && welded.front().holes.empty()) {
+    PolygonWithHoles2 q;
+    q.outer = rounded_ring(canonical_ring(to_cgal<Epick>(welded.front().outer), true));
+    return {std::move(q)};
+  }
   std::vector<EPolygon> pieces;
   pieces.reserve(welded.size());
   if (path == UnionPath::kDirect) {

@@ -9,9 +9,10 @@ namespace cf::geometry::detail {
 
 /// How union_polygons computes the exact region (both give the same region, hence the same output).
 enum class UnionPath {
-  kDirect,   ///< one aggregated union of every welded polygon
-  kGrouped,  ///< the welded polygons grouped by a fixed world tiling, each group's exact union cached and shared
-             ///< between calls and threads, then the aggregated union of the groups' unions
+  kDirect,   ///< one aggregated union of every welded polygon (always CGAL's: the reference of the tests)
+  kGrouped,  ///< a single ring without holes canonicalised as it is (it is its own union); otherwise the welded
+             ///< polygons grouped by a fixed world tiling, each group's exact union cached and shared between calls
+             ///< and threads, then the aggregated union of the groups' unions
 };
 
 /// Lookups of the grouped path's cache of group unions since the process started (for tests and benchmarks).

@@ -32,3 +32,12 @@ if(TARGET cf::synth)  # the `cfgen synth` writer tests of test_writer_crash.cpp
 endif()
 cf_set_warnings(test_cli)
 gtest_discover_tests(test_cli)
+
+# cli/runtime/fast_once.cpp (cmake/fast_once.cmake): std::call_once through the replacement pthread_once.
+if(CF_FAST_ONCE_ACTIVE)
+  add_executable(test_fast_once test_fast_once.cpp)
+  cf_use_fast_once(test_fast_once)
+  target_link_libraries(test_fast_once PRIVATE GTest::gtest_main Threads::Threads)
+  cf_set_warnings(test_fast_once)
+  gtest_discover_tests(test_fast_once DISCOVERY_TIMEOUT 60)
+endif()

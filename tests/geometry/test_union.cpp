@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -119,6 +121,62 @@ TEST(UnionGrouped, RandomPolygonSetsMatchTheDirectUnion) {
     if (!part.empty())
       expect_same(detail::union_polygons(part, UnionPath::kGrouped), detail::union_polygons(part, UnionPath::kDirect));
     expect_same(detail::union_polygons(all, UnionPath::kGrouped), detail::union_polygons(all, UnionPath::kDirect));
+  }
+}
+
+// A single ring without holes takes the canonical form of itself (no arrangement): the same vertex lists as CGAL's
+// union, bit for bit. Random simple rings: star polygons (angles strictly increasing, so simple) of 3-400 vertices
+// in either orientation from any start, some at UTM-like offsets, with exactly collinear vertices inserted on
+// axis-parallel runs (which the canonical form drops), grid-snapped coordinates (many equal x or y, exercising the
+// lexicographic start), and the corpus maps' largest rings.
+TEST(UnionSingleRing, EqualsTheDirectUnionBitForBit) {
+  test::Rng rng(0x51a61e);
+  int collinear_dropped = 0;
+  for (int c = 0; c < 400; ++c) {
+    const Eigen::Vector2d off = c % 4 == 0 ? Eigen::Vector2d(5.0e5 + rng.uniform(0, 1), 4.3e6) : Eigen::Vector2d(rng.uniform(-50, 50), 0);
+    const int n = 3 + static_cast<int>(rng.uniform(0, c % 5 == 0 ? 400 : 40));
+    const bool snap = c % 3 == 1;
+    Polygon2 ring;
+    for (int k = 0; k < n; ++k) {
+      const double a = 2.0 * 3.141592653589793 * (k + rng.uniform(0.1, 0.9)) / n;
+      const double r = rng.uniform(5, 60);
+      Eigen::Vector2d p(r * std::cos(a), r * std::sin(a));
+      if (snap) p = (p * 4.0).array().round() / 4.0;
+      ring.vertices.push_back(off + p);
+    }
+    // Dedupe snapped neighbours (a ring needs distinct consecutive vertices), and keep only simple rings.
+    Polygon2 clean;
+    for (const auto& v : ring.vertices)
+      if (clean.vertices.empty() || (v - clean.vertices.back()).norm() > 1e-6) clean.vertices.push_back(v);
+    while (clean.vertices.size() > 1 && (clean.vertices.front() - clean.vertices.back()).norm() <= 1e-6) clean.vertices.pop_back();
+    if (!is_simple(clean)) continue;
+    // Exactly collinear extra vertices: a rectangle's side split at an exact midpoint.
+    if (c % 2 == 0) {
+      const double x0 = off.x() - 80, x1 = off.x() - 70, y0 = off.y() - 5, y1 = off.y() + 5;  // left of every star
+      Polygon2 rect{{{x0, y0}, {x1, y0}, {x1, 0.5 * (y0 + y1)}, {x1, y1}, {0.5 * (x0 + x1), y1}, {x0, y1}}};
+      if (c % 4 == 2) std::reverse(rect.vertices.begin(), rect.vertices.end());
+      const auto got = detail::union_polygons({{rect, {}}}, UnionPath::kGrouped);
+      ASSERT_EQ(got.size(), 1u);
+      EXPECT_EQ(got[0].outer.vertices.size(), 4u);
+      collinear_dropped += got[0].outer.vertices.size() == 4u;
+      expect_same(got, detail::union_polygons({{rect, {}}}, UnionPath::kDirect));
+    }
+    if (rng.uniform(0, 1) < 0.5) std::reverse(clean.vertices.begin(), clean.vertices.end());
+    std::rotate(clean.vertices.begin(), clean.vertices.begin() + static_cast<std::ptrdiff_t>(rng.uniform(0, clean.vertices.size() - 1)),
+                clean.vertices.end());
+    SCOPED_TRACE("case " + std::to_string(c) + ", " + std::to_string(clean.vertices.size()) + " vertices");
+    expect_same(detail::union_polygons({{clean, {}}}, UnionPath::kGrouped), detail::union_polygons({{clean, {}}}, UnionPath::kDirect));
+  }
+  EXPECT_GT(collinear_dropped, 0);
+  for (const char* name : {"grid", "spider"}) {
+    const auto map = read_polygons(std::string(CF_TEST_DATA_DIR) + "/geometry/" + name + "_drivable.txt");
+    ASSERT_FALSE(map.empty());
+    std::size_t largest = 0;
+    for (std::size_t i = 0; i < map.size(); ++i)
+      if (map[i].outer.vertices.size() > map[largest].outer.vertices.size()) largest = i;
+    const std::vector<PolygonWithHoles2> one{{map[largest].outer, {}}};
+    SCOPED_TRACE(name);
+    expect_same(detail::union_polygons(one, UnionPath::kGrouped), detail::union_polygons(one, UnionPath::kDirect));
   }
 }
 
