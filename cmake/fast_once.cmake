@@ -5,8 +5,9 @@
 # under sanitizers, and never linked into the libraries or the Python extension. Results are the same byte for byte.
 option(CF_WITH_FAST_ONCE "Link cfgen and the benchmarks with a pthread_once that wakes only waiting threads" ON)
 set(CF_FAST_ONCE_ACTIVE OFF)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _cf_once_bt)
 if(CF_WITH_FAST_ONCE AND CMAKE_SYSTEM_NAME STREQUAL "Linux" AND
-   NOT "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_cf_bt}}" MATCHES "-fsanitize")
+   NOT "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_cf_once_bt}}" MATCHES "-fsanitize")
   set(CF_FAST_ONCE_ACTIVE ON)
   add_library(cf_fast_once OBJECT "${CMAKE_CURRENT_LIST_DIR}/../cli/runtime/fast_once.cpp")
 endif()
