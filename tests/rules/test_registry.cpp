@@ -34,6 +34,29 @@ TEST(Registry, RefusesDuplicatesAndEmptyNames) {
   EXPECT_EQ(r.size(), 1u);
 }
 
+// rules() (the list the engine walks per check) holds the rules in name order whatever order they were added in,
+// also in copies and selections; a rejected duplicate leaves it unchanged.
+TEST(Registry, RulesListFollowsNameOrderForAnyInsertionOrder) {
+  const std::vector<std::string> names = {"m.b", "a.z", "z.a", "a.a", "m.a", "b.c"};
+  Registry r;
+  for (const auto& n : names) r.add(std::make_shared<NamedRule>(n));
+  EXPECT_THROW(r.add(std::make_shared<NamedRule>("m.b")), std::invalid_argument);
+  auto listed = [](const Registry& reg) {
+    std::vector<std::string> out;
+    for (const auto& rule : reg.rules()) out.emplace_back(rule->name());
+    return out;
+  };
+  const std::vector<std::string> sorted = {"a.a", "a.z", "b.c", "m.a", "m.b", "z.a"};
+  EXPECT_EQ(listed(r), sorted);
+  EXPECT_EQ(r.names(), sorted);
+  const Registry copy = r;
+  EXPECT_EQ(listed(copy), sorted);
+  auto sel = r.select({"m.", "a.z"});
+  ASSERT_TRUE(sel.ok());
+  EXPECT_EQ(listed(*sel), (std::vector<std::string>{"a.z", "m.a", "m.b"}));
+  EXPECT_EQ(listed(builtin_rules(Thresholds{})), builtin_rules(Thresholds{}).names());
+}
+
 TEST(Registry, SelectsByNameAndPrefix) {
   const Registry r = builtin_rules(Thresholds{});
   auto s = r.select({"safety.", "traffic.stop_line"});

@@ -20,9 +20,9 @@ inline std::pair<double, double> cos_sin(double a) {
     std::uint64_t key;  // the bits of the yaw XOR kKey
     double c, s;
   };
-  // The table starts zeroed (constant-initialised: no guard, no constructor, so that in the Python extension,
-  // a shared object, an access costs one __tls_get_addr that the compiler can share between the lookups of one
-  // function). A zero entry has key 0, the yaw whose bits are kKey: a NaN, which never takes the table.
+  // The table starts zeroed (constant-initialised: no constructor and no guard variable, whose check cost the
+  // Python extension, a shared object, a second thread-local lookup per call). A zero entry has key 0, the yaw
+  // whose bits are kKey: a NaN, which never takes the table.
   constexpr std::uint64_t kKey = 0x7FF8'0000'0000'0D1Bull;
   struct Table {
     Entry e[256];
@@ -52,8 +52,7 @@ struct OrientedBox {
   double area() const { return 4.0 * half_length_m * half_width_m; }
 };
 
-// Inline: called per box by every rule and query (in the Python extension, inlined lookups of one function share
-// the thread-local table's address).
+// Inline: called per box by every rule and query, several thousand times per candidate.
 inline Eigen::Vector2d OrientedBox::axis_x() const {
   const auto [c, s] = cos_sin(yaw_rad);
   return {c, s};
