@@ -11,12 +11,12 @@
 // t0 is farther than route.max_route_distance_m from it.
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
 
+#include "cf/base/format.hpp"
 #include "cf/geometry/error.hpp"
 #include "cf/geometry/frenet.hpp"
 #include "cf/rules/registry.hpp"
@@ -73,15 +73,9 @@ class RouteConsistencyRule final : public Rule {
     r.measured = worst;
     r.verdict = detail::route_fails(worst, ctx.thresholds) ? Verdict::kFail : Verdict::kPass;
     if (worst > 0) {
-      // std::to_chars with fixed precision 1 writes what printf's "%.1f" writes (without its cost per call).
-      auto fixed1 = [](double x) {
-        char buf[64];
-        const auto res = std::to_chars(buf, buf + sizeof buf, x, std::chars_format::fixed, 1);
-        return std::string(buf, res.ptr);
-      };
-      r.detail = "heading " + fixed1(worst * 180.0 / std::numbers::pi) +
+      r.detail = "heading " + cf::fixed1(worst * 180.0 / std::numbers::pi) +
                  " deg further from the route direction than at t0, at " +
-                 fixed1(static_cast<double>(states[worst_k].t_us) * 1e-6) + " s";
+                 cf::fixed1(static_cast<double>(states[worst_k].t_us) * 1e-6) + " s";
     }
     return r;
   }

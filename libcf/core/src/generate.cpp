@@ -2,12 +2,12 @@
 // options: no clocks, no unordered iteration, numbers printed shortest-round-trip.
 #include "cf/core/generate.hpp"
 
-#include <charconv>
 #include <optional>
 #include <cmath>
 #include <string_view>
 #include <stdexcept>
 
+#include "cf/base/format.hpp"
 #include "cf/core/action_labels.hpp"
 #include "cf/core/activation.hpp"
 #include "cf/core/fallback.hpp"
@@ -71,29 +71,21 @@ void append_numbers_json(std::string& s, const std::array<double, 8>& v) {
   s.push_back(']');
 }
 
-// One decimal, fixed: to_chars with a precision prints exactly what a fixed ostream with precision 1 prints
-// in the C locale, without constructing a stream.
-std::string fmt1(double v) {
-  char buf[400];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1);
-  return std::string(buf, r.ptr);
-}
-
 /// Short DriveLM-style planning prompt from the cues (deterministic text).
 std::string planning_prompt(const SceneCues& c) {
-  std::string s = "Ego speed " + fmt1(c.ego_speed_mps) + " m/s";
-  if (c.speed_limit_mps) s += ", limit " + fmt1(*c.speed_limit_mps) + " m/s";
+  std::string s = "Ego speed " + cf::fixed1(c.ego_speed_mps) + " m/s";
+  if (c.speed_limit_mps) s += ", limit " + cf::fixed1(*c.speed_limit_mps) + " m/s";
   s += ".";
-  if (!c.turns.empty()) s += " Route: " + c.turns.front().direction + " turn in " + fmt1(std::max(0.0, c.turns.front().distance_m)) + " m.";
+  if (!c.turns.empty()) s += " Route: " + c.turns.front().direction + " turn in " + cf::fixed1(std::max(0.0, c.turns.front().distance_m)) + " m.";
   else s += " Route: straight ahead.";
-  if (c.leader) s += " Leading vehicle " + fmt1(c.leader->gap_m) + " m ahead at " + fmt1(c.leader->speed_mps) + " m/s.";
-  if (!c.obstacles.empty()) s += " Obstacle in lane " + fmt1(c.obstacles.front().gap_m) + " m ahead.";
+  if (c.leader) s += " Leading vehicle " + cf::fixed1(c.leader->gap_m) + " m ahead at " + cf::fixed1(c.leader->speed_mps) + " m/s.";
+  if (!c.obstacles.empty()) s += " Obstacle in lane " + cf::fixed1(c.obstacles.front().gap_m) + " m ahead.";
   if (c.stop_line) {
     s += " ";
     s += c.stop_line->control == scene::StopControl::kSignal
              ? std::string("Traffic light ") + scene::to_string(c.stop_line->state_now)
              : std::string(c.stop_line->control == scene::StopControl::kStopSign ? "Stop sign" : "Yield line");
-    s += ", stop line " + fmt1(std::max(0.0, c.stop_line->distance_m)) + " m ahead.";
+    s += ", stop line " + cf::fixed1(std::max(0.0, c.stop_line->distance_m)) + " m ahead.";
   }
   if (c.has_pedestrian_conflict()) s += " Pedestrian or cyclist crossing ahead.";
   auto lane_text = [](const AdjacentLane& a, const char* side) -> std::string {

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -247,14 +246,6 @@ scene::Trajectory sample_trajectory(const SceneCues& c, const geometry::FrenetFr
 }  // namespace detail
 
 namespace candidate {
-
-std::string fmt(double v) {
-  // to_chars with a precision prints exactly what printf("%.1f") / a fixed ostream with precision 1 print
-  // in the C locale, without constructing a stream.
-  char buf[400];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 1);
-  return std::string(buf, r.ptr);
-}
 
 const AdjacentLane& adjacent(const SceneCues& c, Side s) { return s == Side::kLeft ? c.left : c.right; }
 double side_sign(Side s) { return s == Side::kLeft ? 1.0 : -1.0; }

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "../planner_detail.hpp"
+#include "cf/base/format.hpp"
 #include "cf/core/planner.hpp"
 
 namespace cf::core::candidate {
@@ -65,8 +66,6 @@ detail::LateralPlan plan_lateral(Build& b, const SpeedProfile& prof);
 void note_condition(Build& b);
 
 // ---- Shared by the steps.
-/// One decimal, fixed ("%.1f" in the C locale).
-std::string fmt(double v);
 const AdjacentLane& adjacent(const SceneCues& c, Side s);
 double side_sign(Side s);
 /// The ego lane's half width at the ego, or 1.75 m when the ego lane is unknown.

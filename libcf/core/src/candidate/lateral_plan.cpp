@@ -59,7 +59,7 @@ void lane_change(Build& b, LateralPlan& lat, const SpeedProfile& prof, double v_
   const double s0 = b.lateral_start_us ? s_at_time(b, prof, *b.lateral_start_us) : b.s_start;
   if (!b.lateral_start_us || *b.lateral_start_us < b.o.horizon_us) {
     const double L = lateral_to(b, lat, s0, target, v_move);
-    b.notes.push_back("quintic transition over " + fmt(L) + " m");
+    b.notes.push_back("quintic transition over " + cf::fixed1(L) + " m");
   }
 }
 
@@ -119,7 +119,7 @@ void bypass(Build& b, LateralPlan& lat, double v_move) {
   const double rear_off = c.footprint.ref_to_center_m - 0.5 * c.footprint.length_m;
   const double s_back = std::max(s0 + L, ob.s_front_m + o.bypass_longitudinal_margin_m - rear_off);
   lat.transitions.push_back(Transition{s_back, s_back + transition_length(target, v_move, o), target, 0.0, 0.0});
-  b.notes.push_back("bypass " + ob.agent_id + " on the " + std::string(to_string(sd)) + " at offset " + fmt(target) + " m");
+  b.notes.push_back("bypass " + ob.agent_id + " on the " + std::string(to_string(sd)) + " at offset " + cf::fixed1(target) + " m");
   const bool leaves_lane = std::abs(target) > ego_half_lane(c);
   if (c.left.exists && sd == Side::kLeft && leaves_lane) b.cand.intent.target_lane_id = c.left.lane_id;
   if (c.right.exists && sd == Side::kRight && leaves_lane) b.cand.intent.target_lane_id = c.right.lane_id;

@@ -32,7 +32,7 @@ AccelLaw hold_law(Build& b, bool release) {
   AccelLaw cruise = keep(b);
   if (!hp) {
     const double d = free_stop_distance(c, o);
-    b.notes.push_back("stop on the free road within " + fmt(d) + " m");
+    b.notes.push_back("stop on the free road within " + cf::fixed1(d) + " m");
     return min_law({cruise, stop_at_law(d, o.stop_reserve_m)});
   }
   // Stop at the hold point, or earlier when a comfortable free-road stop ends before it (so that the
@@ -41,7 +41,7 @@ AccelLaw hold_law(Build& b, bool release) {
   b.notes.push_back("stop before " + hp->reason + (s_free < hp->s_m ? " (comfortable stop short of it)" : ""));
   AccelLaw stop = min_law({cruise, stop_at_law(rel(b, std::min(hp->s_m, s_free)), o.stop_reserve_m)});
   if (release && hp->release_us) {
-    b.notes.push_back("resume at " + fmt(scene::us_to_seconds(*hp->release_us)) + " s");
+    b.notes.push_back("resume at " + cf::fixed1(scene::us_to_seconds(*hp->release_us)) + " s");
     return switch_law(*hp->release_us, stop, gently_to(b, std::max(b.v_nom, o.low_speed_mps)));
   }
   return stop;
@@ -70,29 +70,29 @@ void keep_or_pull_away(Build& b) {
   if (b.pull_away) {
     const double target = std::max(b.v_limit_or, b.o.low_speed_mps);
     b.laws.push_back(gently_to(b, target));
-    b.notes.push_back("pull away from " + fmt(b.v_nom) + " m/s toward " + fmt(target) + " m/s");
+    b.notes.push_back("pull away from " + cf::fixed1(b.v_nom) + " m/s toward " + cf::fixed1(target) + " m/s");
     return;
   }
   b.laws.push_back(keep(b));
-  b.notes.push_back("keep " + fmt(b.v_nom) + " m/s");
+  b.notes.push_back("keep " + cf::fixed1(b.v_nom) + " m/s");
 }
 
 void accelerate_gently(Build& b) {
   const double target = std::max(b.v_limit_or, b.v_nom);
   b.laws.push_back(gently_to(b, target));
-  b.notes.push_back("accelerate gently to " + fmt(target) + " m/s");
+  b.notes.push_back("accelerate gently to " + cf::fixed1(target) + " m/s");
 }
 
 void decelerate(Build& b) {
   const double target = b.o.decelerate_speed_ratio * b.v_nom;
   b.laws.push_back(gently_to(b, target));
-  b.notes.push_back("decelerate to " + fmt(target) + " m/s");
+  b.notes.push_back("decelerate to " + cf::fixed1(target) + " m/s");
 }
 
 void low_speed(Build& b) {
   const PlannerOptions& o = b.o;
   b.laws.push_back(gently_to(b, std::min(o.low_speed_mps, std::max(b.v_nom, 0.0) + o.low_speed_mps)));
-  b.notes.push_back("low speed " + fmt(o.low_speed_mps) + " m/s");
+  b.notes.push_back("low speed " + cf::fixed1(o.low_speed_mps) + " m/s");
 }
 
 /// Stop, stop and wait, wait: hold at the nearest hold point, behind the leader.
@@ -120,7 +120,7 @@ void stop_line_compliance(Build& b) {
     AccelLaw stop = min_law({keep(b), stop_at_law(rel(b, s_hold), o.stop_reserve_m)});
     b.notes.push_back("stop before stop line " + c.stop_line->stop_line_id);
     if (c.stop_line->green_at_us) {
-      b.notes.push_back("go on green at " + fmt(scene::us_to_seconds(*c.stop_line->green_at_us)) + " s");
+      b.notes.push_back("go on green at " + cf::fixed1(scene::us_to_seconds(*c.stop_line->green_at_us)) + " s");
       b.laws.push_back(switch_law(*c.stop_line->green_at_us, stop, gently_to(b, std::max(b.v_nom, o.low_speed_mps))));
     } else {
       b.laws.push_back(stop);
@@ -140,10 +140,10 @@ void yield_then_change(Build& b) {
     b.lateral_start_us = adj->corridor_clear_us.value_or(o.horizon_us);
     b.laws.push_back(switch_law(*b.lateral_start_us, gently_to(b, o.decelerate_speed_ratio * b.v_nom), keep(b)));
     b.notes.push_back("yield to " + adj->corridor_blocker.value_or("?") + " until " +
-                      fmt(scene::us_to_seconds(*b.lateral_start_us)) + " s");
+                      cf::fixed1(scene::us_to_seconds(*b.lateral_start_us)) + " s");
   } else {
     b.laws.push_back(gently_to(b, o.decelerate_speed_ratio * b.v_nom));
-    b.notes.push_back("corridor free: yield by slowing to " + fmt(o.decelerate_speed_ratio * b.v_nom) + " m/s");
+    b.notes.push_back("corridor free: yield by slowing to " + cf::fixed1(o.decelerate_speed_ratio * b.v_nom) + " m/s");
   }
 }
 
@@ -161,12 +161,12 @@ void yield_to_conflict(Build& b) {
                                                                           : std::max(b.v_nom, o.low_speed_mps);
     b.laws.push_back(clear < o.horizon_us ? switch_law(clear, stop, gently_to(b, v_go)) : stop);
     b.notes.push_back("yield to " + cf.agent_id + " before " + std::string(to_string(cf.kind)) +
-                      (clear < o.horizon_us ? ", go at " + fmt(scene::us_to_seconds(clear)) + " s" : ", hold"));
+                      (clear < o.horizon_us ? ", go at " + cf::fixed1(scene::us_to_seconds(clear)) + " s" : ", hold"));
   } else if (c.stop_line_relevant()) {
     b.laws.push_back(hold_law(b, true));
   } else {
     b.laws.push_back(gently_to(b, o.decelerate_speed_ratio * b.v_nom));
-    b.notes.push_back("no conflict: yield by slowing to " + fmt(o.decelerate_speed_ratio * b.v_nom) + " m/s");
+    b.notes.push_back("no conflict: yield by slowing to " + cf::fixed1(o.decelerate_speed_ratio * b.v_nom) + " m/s");
   }
   add_leader_guard(b);
 }
@@ -175,7 +175,7 @@ void yield_to_conflict(Build& b) {
 void resume(Build& b) {
   const double target = std::max(b.v_limit_or, b.o.low_speed_mps);
   b.laws.push_back(gently_to(b, target));
-  b.notes.push_back("resume to " + fmt(target) + " m/s");
+  b.notes.push_back("resume to " + cf::fixed1(target) + " m/s");
 }
 
 void yield_or_resume(Build& b) {
