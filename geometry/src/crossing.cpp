@@ -201,11 +201,12 @@ PolylineContact polyline_contact(const Rollout& ego, const IndexedPolyline& line
   //  - so the bound below is a lower bound of every leaf hull's distance from every segment, beyond its
   //    inflation (the sagitta taken as r dyaw^2 / 8 >= r (1 - cos(dyaw / 2)), no cosine per state: a bound
   //    at most smaller, so an interval is skipped only where it was before, and refining one that the exact
-  //    sagitta would have skipped finds no contact either, by the argument here). may_intersect rejects a leaf when one of its axes (hull edge normals, segment normals,
-  //    centroid axis) shows a gap above the inflation; the hull of two rectangles has interior angles of at
-  //    least 90 degrees, so some edge or segment normal shows at least 1/sqrt(2) of the Euclidean gap, and a
-  //    gap above kSweepSkip_m (1 mm, about 10^4 times the sagitta of a 1 ms leaf at any realistic yaw rate)
-  //    is always rejected. Skipping therefore changes nothing.
+  //    sagitta would have skipped finds no contact either, by the argument here). may_intersect rejects a
+  //    leaf when one of its axes (hull edge normals, segment normals, centroid axis) shows a gap above the
+  //    inflation; the hull of two rectangles has interior angles of at least 90 degrees, so some edge or
+  //    segment normal shows at least 1/sqrt(2) of the Euclidean gap, and a gap above kSweepSkip_m (1 mm, about
+  //    10^4 times the sagitta of a 1 ms leaf at any realistic yaw rate) is always rejected. Skipping therefore
+  //    changes nothing.
   std::vector<std::size_t> near;  // segments whose box meets the interval's box (the only ones tested)
   double prev_d = 0.0;
   double prev_hd = detail::half_diagonal(es.front().box);  // half_diagonal(es[k - 1].box)

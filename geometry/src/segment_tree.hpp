@@ -41,13 +41,7 @@ class SegmentTree {
   void minimum(Lower2&& lower2, Visit&& visit, double slack_m,
                double below_m = std::numeric_limits<double>::infinity()) const {
     if (nodes_.empty()) return;
-    double lim2 = std::numeric_limits<double>::infinity();
-    if (below_m < std::numeric_limits<double>::infinity()) lim2 = (below_m + slack_m) * (below_m + slack_m);
-    auto update = [&](double best) {
-      const double l = best + slack_m;
-      lim2 = l * l;
-      return best == 0.0;
-    };
+    double lim2 = initial_limit2(slack_m, below_m);
     struct Entry {
       int node;
       double lower2;
@@ -60,11 +54,7 @@ class SegmentTree {
       if (e.lower2 > lim2) continue;
       const Node& nd = nodes_[static_cast<std::size_t>(e.node)];
       if (nd.count > 0) {
-        for (int k = nd.first; k < nd.first + nd.count; ++k) {
-          const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
-          if (lower2(s.box) > lim2) continue;
-          if (update(visit(s))) return;
-        }
+        if (scan_leaf(nd, lower2, visit, slack_m, lim2)) return;
         continue;
       }
       const int l = stack_index(nd, true), r = stack_index(nd, false);
@@ -108,18 +98,11 @@ class SegmentTree {
   template <class Lower2, class Visit>
   void minimum_over(const std::vector<int>& leaves, Lower2&& lower2, Visit&& visit, double slack_m,
                     double below_m = std::numeric_limits<double>::infinity()) const {
-    double lim2 = std::numeric_limits<double>::infinity();
-    if (below_m < std::numeric_limits<double>::infinity()) lim2 = (below_m + slack_m) * (below_m + slack_m);
+    double lim2 = initial_limit2(slack_m, below_m);
     for (const int i : leaves) {
       const Node& nd = nodes_[static_cast<std::size_t>(i)];
       if (lower2(nd.box) > lim2) continue;
-      for (int k = nd.first; k < nd.first + nd.count; ++k) {
-        const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
-        if (lower2(s.box) > lim2) continue;
-        const double best = visit(s);
-        if (best == 0.0) return;
-        lim2 = (best + slack_m) * (best + slack_m);
-      }
+      if (scan_leaf(nd, lower2, visit, slack_m, lim2)) return;
     }
   }
 
@@ -158,6 +141,25 @@ class SegmentTree {
     return left ? static_cast<int>(&nd - nodes_.data()) + 1 : nd.first;
   }
   int build(std::vector<int>& order, const std::vector<TreeSegment>& in, int lo, int hi);
+
+  /// The squared search limit before any visit: (below + slack)^2, or infinity without a bound.
+  static double initial_limit2(double slack_m, double below_m) {
+    if (!(below_m < std::numeric_limits<double>::infinity())) return std::numeric_limits<double>::infinity();
+    return (below_m + slack_m) * (below_m + slack_m);
+  }
+  /// One leaf of minimum() / minimum_over(): visits its segments whose box is within the limit, lowering the limit
+  /// to (minimum + slack)^2 after each visit. True when a visit returned 0 (nothing can be lower: stop).
+  template <class Lower2, class Visit>
+  bool scan_leaf(const Node& nd, Lower2& lower2, Visit& visit, double slack_m, double& lim2) const {
+    for (int k = nd.first; k < nd.first + nd.count; ++k) {
+      const TreeSegment& s = segs_[static_cast<std::size_t>(k)];
+      if (lower2(s.box) > lim2) continue;
+      const double best = visit(s);
+      if (best == 0.0) return true;
+      lim2 = (best + slack_m) * (best + slack_m);
+    }
+    return false;
+  }
 
   std::vector<TreeSegment> segs_;
   std::vector<Node> nodes_;
